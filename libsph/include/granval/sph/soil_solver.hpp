@@ -16,7 +16,9 @@
 //                      (tension), 0 otherwise; f_ij = W(r_ij)/W(dx), n = 4 (Gray, Monaghan & Swift 2001,
 //                      Comput. Methods Appl. Mech. Eng. 190, 6641, Eqs. 4.12-4.16; Bui et al. 2008 Eq. 40)
 // Walls carry the Shepard-extrapolated soil stress with the body-force term added to the normal components
-// (the stress form of Adami et al. 2012, Eq. 27: sigma_w = (sum_s sigma_s W - 1 sum_s rho_s g.r_ws W)/sum W),
+// (the stress form of Adami et al. 2012, Eq. 27: sigma_w = (sum_s sigma_s W - 1 sum_s rho_s g.r_ws W)/sum W;
+// with the external acceleration of the pore fluid added to g when submerged: the skeleton then carries
+// the buoyant weight and any seepage force),
 // the fixed mass rho_s,bulk dx^2, and a ghost velocity: no-slip 2 v_w - v~, free-slip the mirror of v~
 // in the wall normal (tangential kept, normal reversed) with the wall shear stress mirrored (-sigma_xy).
 // A basal Coulomb friction angle phi_b makes the floor free-slip with its shear stress capped at
@@ -78,6 +80,7 @@ public:
                                             static_cast<Real>(c.soil.cohesion)})),
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
+          buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
           free_slip_(c.soil.wall_condition == "free_slip"),
           basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
@@ -106,7 +109,8 @@ public:
         state_ = {};
         const SoilSpec& s = case_.soil;
         const double dx = case_.dx;
-        const double unit_weight = s.density * s.solid_fraction * case_.gravity;
+        // Effective (skeleton) stress from the weight, buoyant when submerged (MODEL.md sec. 2).
+        const double unit_weight = s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));
         const auto ny = static_cast<std::int64_t>(std::floor(s.column_height / dx + 1e-9));
         std::int64_t id = 0;
@@ -150,8 +154,9 @@ public:
     }
 
     /// Removes the gate (removal = "instant") or sets it moving up at gate.lift_speed ("lifted"); called at t = 0.
+    /// removal = "kept" leaves it in place.
     void release() {
-        if (!gate_in_place_) return;
+        if (!gate_in_place_ || case_.gate.removal == "kept") return;
         if (case_.gate.removal == "instant") {
             remove_gate();
         } else {
@@ -165,21 +170,40 @@ public:
     /// Advances by one step of at most max_dt; returns the step taken.
     Real step(Real max_dt) {
         const Real dt = std::min(stable_dt(), max_dt);
+        begin_step(dt);
+        update_state(dt);
+        end_step(dt);
+        return dt;
+    }
+
+    // The three phases of step(), public so that the two-fluid solver (two_fluid_solver.hpp) can interleave
+    // the pore water between them: the water must see the soil's new positions and solid fractions, and the
+    // soil's last acceleration must include the buoyancy computed from the new water pressure.
+    /// Half kick, drift (and a lifted gate), cell list of the soil (reorders the soil and its state).
+    void begin_step(Real dt) {
         Integrator::kick(soil_, Real(0.5) * dt);
         Integrator::drift_positions(soil_, dt);
         if (gate_lifting_) move_gate(dt);
         build_soil_cells();
+    }
+    /// Wall state, velocity gradient, stress update (and solid fraction), density drift.
+    void update_state(Real dt) {
         extrapolate_wall_state();
         velocity_gradient_and_density_rate();
         update_stress(dt);
         Integrator::drift_density(soil_, dt);
+    }
+    /// Accelerations at the new state (with external_acceleration()), half kick, clock.
+    void end_step(Real dt) {
         update_forces();
         Integrator::kick(soil_, Real(0.5) * dt);
         time_ += static_cast<double>(dt);
         ++steps_;
         last_dt_ = dt;
-        return dt;
     }
+    /// Acceleration added to every soil particle's (m/s^2, indexed like soil(); it follows the reordering):
+    /// the interaction force of the pore fluid per unit soil mass. Empty = none.
+    [[nodiscard]] std::array<std::vector<Real>, Dim>& external_acceleration() { return external_a_; }
 
     /// Damped settling behind the gate from t = -duration to t = 0 (velocities damped with tau = duration/20,
     /// zeroed at t = 0), as WaterSolver::relax.
@@ -225,6 +249,8 @@ public:
     [[nodiscard]] const SoilState<Real>& state() const { return state_; }
     [[nodiscard]] SoilState<Real>& state() { return state_; }
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
+    /// The soil's cell list of the current step (valid after begin_step()).
+    [[nodiscard]] const CellList<Dim, Real>& cells() const { return soil_cells_; }
     [[nodiscard]] const DruckerPrager<Real>& model() const { return model_; }
     [[nodiscard]] Real wave_speed() const { return wave_speed_; }
     [[nodiscard]] bool gate_in_place() const { return gate_in_place_; }
@@ -277,6 +303,12 @@ private:
             next.solid_fraction[i] = state_.solid_fraction[k];
         }
         state_ = std::move(next);
+        if (!external_a_[0].empty())
+            for (int d = 0; d < Dim; ++d) {
+                std::vector<Real> moved(soil_.size());
+                for (std::size_t i = 0; i < soil_.size(); ++i) moved[i] = external_a_[d][slot[static_cast<std::size_t>(soil_.id[i])]];
+                external_a_[d] = std::move(moved);
+            }
     }
 
     /// Wall normal pointing into the tank (floor, left, right wall, gate facing -x).
@@ -308,7 +340,11 @@ private:
                     const Real wk = kernel_.W(std::sqrt(r2));
                     sum_w += wk;
                     sum_s += wk * state_.stress[j];
-                    sum_rg += soil_.rho[j] * dot(gravity_, r) * wk;
+                    // body force per unit volume: rho_s (g + the pore fluid's interaction acceleration)
+                    Vec<Dim, Real> body = gravity_;
+                    if (!external_a_[0].empty())
+                        for (int d = 0; d < Dim; ++d) body[d] += external_a_[d][j];
+                    sum_rg += soil_.rho[j] * dot(body, r) * wk;
                     for (int d = 0; d < Dim; ++d) sum_v[d] += soil_.v[d][j] * wk;
                 }
             });
@@ -386,7 +422,7 @@ private:
             state_.plastic_strain[i] += u.plastic_shear_strain;
             if (critical_state_)
                 state_.solid_fraction[i] =
-                    dilatancy_.evolve(state_.solid_fraction[i], equivalent_shear_rate(strain_rate(L_[i])), dt);
+                    dilatancy_.evolve(state_.solid_fraction[i], u.plastic_shear_strain / dt, dt);
         }
     }
 
@@ -445,8 +481,8 @@ private:
                     pair(xi - wall_.x[0][j], yi - wall_.x[1][j], vxi - ghost_v_[0][j], vyi - ghost_v_[1][j], wall_.m[j],
                          wall_.rho[j], SW[j], zero);
             });
-            soil_.a[0][i] = ax + gravity_[0];
-            soil_.a[1][i] = ay + gravity_[1];
+            soil_.a[0][i] = ax + gravity_[0] + (external_a_[0].empty() ? Real(0) : external_a_[0][i]);
+            soil_.a[1][i] = ay + gravity_[1] + (external_a_[1].empty() ? Real(0) : external_a_[1][i]);
         }
     }
 
@@ -455,6 +491,7 @@ private:
     DruckerPrager<Real> model_;
     Vec<Dim, Real> gravity_;
     Real bulk_density_;
+    Real buoyant_fraction_; ///< 1 - rho~_l / rho~_s when submerged (the effective stress carries the buoyant weight), else 1
     bool free_slip_;
     Real basal_tan_;
     bool critical_state_;
@@ -467,6 +504,7 @@ private:
     std::vector<Tensor> wall_stress_;
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<VelocityGradient<2, Real>> L_;
+    std::array<std::vector<Real>, Dim> external_a_;
     CellList<Dim, Real> soil_cells_, wall_cells_;
     std::int64_t gate_id0_ = 0;
     bool gate_in_place_ = false, gate_lifting_ = false;
