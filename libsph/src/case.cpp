@@ -75,13 +75,16 @@ const config::Schema& case_schema() {
                .min_exclusive = true, .max_exclusive = true});
         s.add({.key = "soil.k3", .kind = Kind::Real, .unit = "-", .doc = "K3 of tan psi = K3 (phi - phi_eq) (Table I: 4.0)",
                .default_value = 4.0, .min = 0.0});
+        s.add({.key = "soil.grain_diameter", .kind = Kind::Real, .unit = "m",
+               .doc = "grain diameter d, for the Kozeny-Carman conductivity (Eq. 15; Table I: 300 um)",
+               .default_value = 300e-6, .min = 0.0, .min_exclusive = true});
         s.add({.key = "gate.present", .kind = Kind::Boolean,
                .doc = "a gate of wall particles holds the soil column's face until t = 0", .default_value = true});
         s.add({.key = "gate.x", .kind = Kind::Real, .unit = "m",
                .doc = "x of the gate's soil-side face; 0 = the column face (column_x0 + column_length)",
                .default_value = 0.0, .min = 0.0});
-        s.add({.key = "gate.removal", .kind = Kind::Choice, .doc = "how the gate leaves at t = 0",
-               .default_value = std::string("instant"), .choices = {"instant", "lifted"}});
+        s.add({.key = "gate.removal", .kind = Kind::Choice, .doc = "how the gate leaves at t = 0; kept: it stays (a column at rest, e.g. the consolidation check)",
+               .default_value = std::string("instant"), .choices = {"instant", "lifted", "kept"}});
         s.add({.key = "gate.lift_speed", .kind = Kind::Real, .unit = "m/s",
                .doc = "upward speed of a lifted gate", .default_value = 1.0, .min = 0.0, .min_exclusive = true});
         s.add({.key = "fluid.density", .kind = Kind::Real, .unit = "kg/m^3", .doc = "reference (intrinsic) density of the liquid",
@@ -90,8 +93,24 @@ const config::Schema& case_schema() {
                .doc = "dynamic viscosity mu (water 1e-3, glycerine solution of the paper 1.2e-2)", .default_value = 1e-3,
                .min = 0.0});
         s.add({.key = "fluid.sound_speed", .kind = Kind::Real, .unit = "m/s",
-               .doc = "numerical sound speed c0 of the Tait equation; 0 = automatic, 10 sqrt(2 g H_water)",
+               .doc = "numerical sound speed c0 of the Tait equation; 0 = automatic: 10 sqrt(2 g H_water), and for a "
+                      "submerged column at least the P-wave speed of the soil, so that the pore pressure diffuses in "
+                      "L^2 rho~_l g / (k rho~_l c0^2), short against the collapse (docs/models.md)",
                .default_value = 0.0, .min = 0.0});
+        s.add({.key = "fluid.hydraulic_conductivity", .kind = Kind::Real, .unit = "m/s",
+               .doc = "hydraulic conductivity k of the submerged column in the Darcy drag C_d = phi_l^2 rho~_l g / k "
+                      "(Eqs. 13-14; Table I: 5e-4 water, 5e-5 glycerine solution); 0 = Kozeny-Carman (Eq. 15) from "
+                      "soil.grain_diameter, soil.initial_solid_fraction and fluid.dynamic_viscosity",
+               .default_value = 5e-4, .min = 0.0});
+        s.add({.key = "fluid.volume_fraction", .kind = Kind::Choice,
+               .doc = "what a soil particle lends the mixture's solid fraction: kinematic = its packing rho_s / rho~_s "
+                      "(the grains' real volume; dilatancy acts through the flow rule), dilatancy_state = its phi of "
+                      "Eq. 8 (the authors' code); docs/models.md", .default_value = std::string("kinematic"),
+               .choices = {"kinematic", "dilatancy_state"}});
+        s.add({.key = "fluid.fraction_relaxation_time", .kind = Kind::Real, .unit = "s",
+               .doc = "time constant with which a water particle's volume fraction phi_l follows the soil around it (a "
+                      "low-pass filter of the particle noise of the soil; docs/models.md); 0 = none", .default_value = 1e-3,
+               .min = 0.0});
         s.add({.key = "fluid.eos_gamma", .kind = Kind::Real, .unit = "-", .doc = "exponent of the Tait equation of state",
                .default_value = 7.0, .min = 1.0, .max = 10.0});
         s.add({.key = "gravity.g", .kind = Kind::Real, .unit = "m/s^2", .doc = "gravitational acceleration (acts towards -y)",
@@ -205,12 +224,20 @@ CaseSpec resolve_case(const config::Config& c) {
         fail("gate.x = " + config::format_real(s.gate.x) + " m must lie between the column face (" +
              config::format_real(so.column_x0 + so.column_length) + " m) and the right wall (" +
              config::format_real(s.tank_length) + " m)");
-    if (so.present && !s.water.empty())
-        fail("soil.column_* and water.* are both set: soil in water is not implemented yet (issue 4); use one phase");
+    if (so.present && !s.water.empty()) {
+        // A submerged column: the tank holds a water layer over the whole floor, above the column top.
+        if (cl > 0)
+            fail("water.column_length = " + config::format_real(cl) + " m with a soil column: a submerged case takes "
+                 "a water layer over the whole floor (water.level), not a water column");
+        if (level < so.column_height)
+            fail("water.level = " + config::format_real(level) + " m is below the soil column top (soil.column_height = " +
+                 config::format_real(so.column_height) + " m): a submerged column needs water.level >= soil.column_height");
+    }
     if (s.water.empty() && !so.present)
         fail("nothing to simulate: set water.column_length and water.column_height, water.level, or soil.column_length "
              "and soil.column_height");
-    s.water_surface = so.present ? so.column_height : std::max(level, ch);
+    s.water_surface = so.present && s.water.empty() ? so.column_height : std::max(level, ch);
+    s.water_level = level;
     s.gate_x = so.present ? so.column_x0 + so.column_length : (cl > 0 ? cl : 0.0);
 
     s.density = c.real("fluid.density");
@@ -219,6 +246,27 @@ CaseSpec resolve_case(const config::Config& c) {
     s.sound_speed = c.real("fluid.sound_speed");
     if (s.sound_speed == 0.0) s.sound_speed = automatic_sound_speed(s.gravity, s.water_surface);
     s.eos_gamma = c.real("fluid.eos_gamma");
+    if (s.submerged()) {
+        PoreFluidSpec& pf = s.pore;
+        pf.grain_diameter = c.real("soil.grain_diameter");
+        pf.hydraulic_conductivity = c.real("fluid.hydraulic_conductivity");
+        pf.fraction_relaxation_time = c.real("fluid.fraction_relaxation_time");
+        pf.volume_fraction = c.string("fluid.volume_fraction");
+        if (pf.hydraulic_conductivity == 0.0) {
+            if (!(s.dynamic_viscosity > 0))
+                fail("fluid.hydraulic_conductivity = 0 asks for Kozeny-Carman, which needs fluid.dynamic_viscosity > 0 "
+                     "(got " + config::format_real(s.dynamic_viscosity) + " Pa s)");
+            pf.kozeny_carman = true;
+            const double phi = so.solid_fraction, n = 1.0 - phi;
+            pf.hydraulic_conductivity = n * n * n / (150.0 * phi * phi) * pf.grain_diameter * pf.grain_diameter *
+                                        s.density * s.gravity / s.dynamic_viscosity;
+        }
+        if (c.real("fluid.sound_speed") == 0.0) {
+            const double nu = so.poisson_ratio;
+            const double modulus = so.youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+            s.sound_speed = std::max(s.sound_speed, std::sqrt(modulus / (so.density * so.solid_fraction)));
+        }
+    }
 
     s.dx = c.real("sph.dx");
     s.smoothing_ratio = c.real("sph.smoothing_ratio");
@@ -239,6 +287,7 @@ CaseSpec resolve_case(const config::Config& c) {
     double count = 0.0;
     for (const Block& b : s.water) count += std::floor((b.x1 - b.x0) / s.dx + 1e-9) * std::floor((b.y1 - b.y0) / s.dx + 1e-9);
     if (so.present) count += std::floor(so.column_length / s.dx + 1e-9) * std::floor(so.column_height / s.dx + 1e-9);
+    // (a submerged column's pores hold water particles too: they are in the water layer's count)
     const double wall_count = s.wall_layers * (s.tank_length + 2.0 * s.tank_height) / s.dx;
     constexpr double kMaxParticles = 5e7;
     if (count < 1.0)

@@ -12,6 +12,7 @@
 #include "granval/sph/progress.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/surface_profile.hpp"
+#include "granval/sph/two_fluid_solver.hpp"
 #include "granval/sph/water_solver.hpp"
 
 #include <omp.h>
@@ -325,17 +326,28 @@ private:
 };
 
 
-/// The run loop of a dry granular case: relaxation behind the gate, release at t = 0, outputs at fixed
-/// simulated-time intervals (profiles of the soil surface, diagnostics, snapshots with the stress fields),
-/// run.json with the collapse duration. No checkpoints yet: an interruption ends the run with everything
-/// written so far (status "interrupted"), and --resume is refused for soil cases.
-template <int Dim, class Real, class Kernel>
+/// The run loop of a granular case, dry (SoilSolver) or submerged (TwoFluidSolver): relaxation behind the
+/// gate, release at t = 0, outputs at fixed simulated-time intervals (profiles of the soil surface,
+/// diagnostics, snapshots with the stress fields; submerged: the pore water's fields, pore-pressure
+/// statistics and probes), run.json with the collapse duration. No checkpoints yet: an interruption ends the
+/// run with everything written so far (status "interrupted"), and --resume is refused for soil cases.
+template <int Dim, class Real, class Kernel, class Solver>
 class SoilRunner {
+    static constexpr bool kTwoFluid = requires(const Solver& s) { s.water(); };
+
 public:
     SoilRunner(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt)
         : cfg_(cfg), spec_(spec), opt_(opt), solver_(spec), profiles_(spec) {
-        diagnostics_.columns = {"step", "t", "dt", "kinetic_energy", "max_speed", "front_x", "max_height", "profile_change",
-                                "wall_time"};
+        diagnostics_.columns = {"step", "t", "dt", "kinetic_energy", "max_speed", "front_x", "max_height", "profile_change"};
+        if constexpr (kTwoFluid) {
+            for (const char* c : {"excess_pore_pressure_min", "excess_pore_pressure_max", "excess_pore_pressure_mean",
+                                  "water_fraction_mean", "water_kinetic_energy"})
+                diagnostics_.columns.emplace_back(c);
+            probes_.columns = {"t"};
+            for (std::size_t k = 0; k + 1 < spec.probes.size(); k += 2)
+                probes_.columns.push_back("excess_pore_pressure_" + std::to_string(k / 2));
+        }
+        diagnostics_.columns.emplace_back("wall_time");
     }
 
     RunSummary run() {
@@ -428,6 +440,19 @@ private:
         out.scalars["stress_xx"] = std::move(sxx);
         out.scalars["stress_yy"] = std::move(syy);
         out.scalars["stress_xy"] = std::move(sxy);
+        if constexpr (kTwoFluid) {
+            const auto& pp = solver_.soil_pore_pressure();
+            out.scalars["pore_pressure"] = std::vector<double>(pp.begin(), pp.end());
+            const auto& gp = solver_.soil_pore_pressure_gradient();
+            std::vector<double> grad(3 * n, 0.0), acc(3 * n, 0.0);
+            for (std::size_t i = 0; i < n; ++i)
+                for (int d = 0; d < Dim; ++d) {
+                    grad[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(gp[static_cast<std::size_t>(d)][i]);
+                    acc[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.a[d][i]);
+                }
+            out.vectors["pore_pressure_gradient"] = std::move(grad);
+            out.vectors["acceleration"] = std::move(acc);
+        }
         return out;
     }
 
@@ -447,9 +472,52 @@ private:
         const auto [ke, vmax] = kinetic_energy_and_max_speed(f);
         const SurfaceProfile prof = profiles_.record(spec_, f, solver_.time());
         const double hmax = prof.h.empty() ? 0.0 : *std::max_element(prof.h.begin(), prof.h.end());
-        diagnostics_.rows.push_back({static_cast<double>(solver_.steps()), solver_.time(),
-                                     static_cast<double>(solver_.last_dt()), ke, vmax, prof.front, hmax, std::nan(""), wall});
-        if (writer_) writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot()});
+        std::vector<double> row{static_cast<double>(solver_.steps()), solver_.time(),
+                                static_cast<double>(solver_.last_dt()), ke, vmax, prof.front, hmax, std::nan("")};
+        if constexpr (kTwoFluid) {
+            const PorePressureSummary pp = solver_.pore_pressure_summary();
+            row.insert(row.end(), {pp.excess_min, pp.excess_max, pp.excess_mean, pp.fluid_fraction_mean,
+                                   kinetic_energy_and_max_speed(solver_.water()).first});
+            if (!spec_.probes.empty()) {
+                std::vector<double> prow{solver_.time()};
+                for (std::size_t k = 0; k + 1 < spec_.probes.size(); k += 2)
+                    prow.push_back(solver_.excess_pressure_at(spec_.probes[k], spec_.probes[k + 1]));
+                probes_.rows.push_back(std::move(prow));
+            }
+        }
+        row.push_back(wall);
+        diagnostics_.rows.push_back(std::move(row));
+        if (writer_) {
+            if constexpr (kTwoFluid) writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot(), water_snapshot()});
+            else writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot()});
+        }
+    }
+
+    /// The pore water: velocity, apparent density, pressure, excess pore pressure, water fraction phi_l.
+    SnapshotSet water_snapshot() const
+        requires kTwoFluid
+    {
+        const auto& w = solver_.water();
+        SnapshotSet out;
+        out.name = w.name;
+        const std::size_t n = w.size();
+        out.position.assign(3 * n, 0.0);
+        std::vector<double> vel(3 * n, 0.0), excess(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int d = 0; d < Dim; ++d) {
+                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
+                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.v[d][i]);
+            }
+            excess[i] = static_cast<double>(solver_.excess_pressure(i));
+        }
+        out.vectors["velocity"] = std::move(vel);
+        out.scalars["id"] = std::vector<double>(w.id.begin(), w.id.end());
+        out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
+        out.scalars["pressure"] = std::vector<double>(w.p.begin(), w.p.end());
+        out.scalars["excess_pore_pressure"] = std::move(excess);
+        const auto& phi = solver_.fluid_fraction();
+        out.scalars["water_fraction"] = std::vector<double>(phi.begin(), phi.end());
+        return out;
     }
 
     ProfileSeries profiles() const {
@@ -478,16 +546,19 @@ private:
                     if (std::abs(cd.t[k] - row[1]) < 1e-9) row[7] = cd.change[k];
         }
         diagnostics_.write_csv(opt_.out_dir / "diagnostics.csv");
+        if (!probes_.rows.empty()) probes_.write_csv(opt_.out_dir / "probes.csv");
         const double front = profiles_.front.empty() ? std::nan("") : profiles_.front.back();
         const double hfinal = diagnostics_.rows.empty() ? std::nan("") : diagnostics_.rows.back()[6];
         const double L0 = spec_.soil.column_length;
         auto num = [](double v) { return std::isfinite(v) ? config::format_real(v) : std::string("null"); };
         std::ostringstream js;
         js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
-           << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"phase\": \"soil\",\n  \"steps\": " << sum.steps << ",\n"
+           << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"phase\": \"soil\",\n"
+           << "  \"submerged\": " << (kTwoFluid ? "true" : "false") << ",\n  \"steps\": " << sum.steps << ",\n"
            << "  \"time\": " << config::format_real(sum.time) << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
            << ",\n  \"wall_time\": " << config::format_real(wall) << ",\n  \"soil_particles\": " << sum.particles
-           << ",\n  \"wall_particles\": " << solver_.wall().size() << ",\n  \"threads\": " << omp_get_max_threads()
+           << ",\n  \"wall_particles\": " << solver_.wall().size() << water_json()
+           << ",\n  \"threads\": " << omp_get_max_threads()
            << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
            << ",\n  \"collapse_duration\": " << num(duration)
            << ",\n  \"collapse_threshold\": " << config::format_real(copt.threshold)
@@ -502,20 +573,39 @@ private:
         return sum;
     }
 
+    /// run.json entries of the pore water (submerged cases).
+    std::string water_json() const {
+        if constexpr (kTwoFluid) {
+            std::ostringstream o;
+            o << ",\n  \"water_particles\": " << solver_.water().size()
+              << ",\n  \"hydraulic_conductivity\": " << config::format_real(spec_.pore.hydraulic_conductivity)
+              << ",\n  \"hydraulic_conductivity_from\": \"" << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
+              << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed);
+            return o.str();
+        }
+        return {};
+    }
+
     const config::Config& cfg_;
     CaseSpec spec_;
     RunOptions opt_;
-    SoilSolver<Dim, Real, Kernel> solver_;
+    Solver solver_;
     ProfileRecorder<Dim, Real> profiles_;
     std::optional<SnapshotWriter> writer_;
-    TimeSeriesTable diagnostics_;
+    TimeSeriesTable diagnostics_, probes_;
 };
 
 template <class Real>
 RunSummary run_with_precision(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt) {
+    using Wendland = WendlandC2<2, Real>;
+    using Cubic = CubicSpline<2, Real>;
+    if (spec.submerged()) {
+        if (spec.kernel == "cubic_spline") return SoilRunner<2, Real, Cubic, TwoFluidSolver<2, Real, Cubic>>(cfg, spec, opt).run();
+        return SoilRunner<2, Real, Wendland, TwoFluidSolver<2, Real, Wendland>>(cfg, spec, opt).run();
+    }
     if (spec.soil.present) {
-        if (spec.kernel == "cubic_spline") return SoilRunner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
-        return SoilRunner<2, Real, WendlandC2<2, Real>>(cfg, spec, opt).run();
+        if (spec.kernel == "cubic_spline") return SoilRunner<2, Real, Cubic, SoilSolver<2, Real, Cubic>>(cfg, spec, opt).run();
+        return SoilRunner<2, Real, Wendland, SoilSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
     if (spec.kernel == "cubic_spline") return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
     return Runner<2, Real, WendlandC2<2, Real>>(cfg, spec, opt).run();
@@ -537,9 +627,9 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
     write_text_atomic(opt.out_dir / "case.resolved.toml", cfg.to_toml());
     if (spec.threads > 0) omp_set_num_threads(spec.threads);
     if (!opt.quiet)
-        std::cerr << "granval: case '" << spec.name << "': about " << spec.estimated_particles << (spec.soil.present ? " soil" : " water") << " particles, dx = "
+        std::cerr << "granval: case '" << spec.name << "': about " << spec.estimated_particles << (spec.submerged() ? " soil and water" : spec.soil.present ? " soil" : " water") << " particles, dx = "
                   << config::format_real(spec.dx) << " m, "
-                  << (spec.soil.present ? std::string() : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
+                  << (spec.soil.present && !spec.submerged() ? std::string() : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
                   << omp_get_max_threads() << " threads, " << spec.precision << "\n";
     if (spec.precision == "float") return run_with_precision<float>(cfg, spec, opt);
     return run_with_precision<double>(cfg, spec, opt);

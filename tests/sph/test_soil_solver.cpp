@@ -130,7 +130,7 @@ TEST(SoilCase, BadInputNamesTheKey) {
     EXPECT_NE(error_of({"soil.column_x0=0.18"}).find("does not fit the tank"), std::string::npos);
     EXPECT_NE(error_of({"soil.column_height=0.2"}).find("soil.column_height"), std::string::npos);
     EXPECT_NE(error_of({"soil.dilatancy_angle=30"}).find("soil.dilatancy_angle"), std::string::npos);
-    EXPECT_NE(error_of({"water.level=0.01"}).find("not implemented yet"), std::string::npos);
+    EXPECT_NE(error_of({"water.level=0.01"}).find("below the soil column top"), std::string::npos);
     EXPECT_EQ(error_of({}), "");
 }
 

@@ -31,11 +31,21 @@ struct SoilSpec {
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;
 };
 
+/// The interaction of a submerged column with its pore water (Wang et al. 2017 Eqs. 13-15).
+struct PoreFluidSpec {
+    double hydraulic_conductivity = 5e-4; ///< m/s, k; 0 in the case file = from Kozeny-Carman (then resolved here)
+    bool kozeny_carman = false;           ///< k was computed from Eq. (15)
+    double grain_diameter = 300e-6;       ///< m, d of Eq. (15)
+    double min_fluid_fraction = 0.2;      ///< floor of phi_l where the solid-fraction sum overshoots
+    std::string volume_fraction = "kinematic"; ///< "kinematic" (rho_s / rho~_s) or "dilatancy_state" (phi of Eq. 8)
+    double fraction_relaxation_time = 1e-3; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
+};
+
 /// The gate that holds the column face until t = 0.
 struct GateSpec {
     bool present = false;
     double x = 0;                     ///< m, soil-side face
-    std::string removal = "instant"; ///< "instant" or "lifted"
+    std::string removal = "instant"; ///< "instant", "lifted" or "kept" (never removed)
     double lift_speed = 1.0;          ///< m/s
 };
 
@@ -61,6 +71,10 @@ struct CaseSpec {
     SoilSpec soil;              ///< present: a dry granular case (then no water)
     GateSpec gate;
     std::size_t estimated_particles;
+    /// Two-fluid case: a soil column in water (soil and water both set).
+    [[nodiscard]] bool submerged() const { return soil.present && !water.empty(); }
+    PoreFluidSpec pore;   ///< the soil-water interaction of a submerged case
+    double water_level = 0; ///< m, the initial free surface of a submerged case (excess pore pressure reference)
 };
 
 /// Builds the specification from a loaded configuration; throws granval::Error naming the key and value

@@ -1,0 +1,639 @@
+#pragma once
+// The two-fluid solver of a submerged granular column (Wang, Wang, Peng & Meng 2017, Phys. Fluids 29, 103307,
+// sections IV-V; docs/models.md "Two-fluid mixture"): a soil skeleton (SoilSolver, Drucker-Prager on the
+// effective stress) and its pore water (WCSPH on apparent densities) in one tank, coupled by the
+// interaction force of Eq. (13), f_s = -phi_s grad p + C_d (v_l - v_s), f_l = -f_s.
+//
+// One time step read as the algorithm:
+//   dt -> half kick (both) -> drift (both) -> cell lists (both) -> soil stress update (and solid fraction,
+//   Eq. 8) -> water continuity -> volume fractions: phi_s at every water particle from the soil ->
+//   intrinsic water density and Tait pressure -> water walls -> buoyancy on the soil -> accelerations ->
+//   half kick (both) -> Darcy drag over dt (exact pairwise relaxation) -> clock.
+//
+// Volume fractions. Water and soil particles both carry APPARENT (partial) densities rho = phi rho~, so each
+// particle's volume m / rho is the mixture volume it stands for (dx^2 at the start, in and outside the
+// column alike; inside, water and soil particles overlap one to one as in the authors' code). The solid
+// fraction seen by water particle i is the SPH interpolation of the soil's solid fraction,
+//     phi_s(x_i) = (sum_k V_k phi_k W_ik + sum_w V_w phi_w W_iw) / (sum_j V_j W_ij + sum_w V_w W_iw),
+//     phi_l,i = 1 - phi_s(x_i)   (k soil, j water, w tank walls; the denominator, the kernel sum of the mixture
+//     volumes that water and walls tile, makes the interior exact for any kernel)
+// with phi_k the soil's dilatancy state (constant, or Eq. 8 with critical-state dilatancy), V_k = m_k/rho_k,
+// and the tank-wall particles carrying the Shepard average of the soil's phi next to them (so the floor does
+// not truncate the sum). It falls smoothly to 0 over one support at the column's surface, the same field
+// for the initial water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the initial state is
+// exactly hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and the Tait equation
+// acts on it: compaction of a loose column (phi_s rising by Eq. 8) raises rho~ and the pore pressure, dilation
+// of a dense one lowers them (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
+//
+// Water (acts on: water; from: water, tank walls):
+//   continuity  drho_i/dt = rho_i sum_j V_j (v_i - v_j).grad W_ij                (V_j = m_j / rho_j)
+//               - phi_l,i delta h c0 sum_j V_j 2 (rho~_j - rho~_i - rho~^H_ji) F_ij    (delta-SPH on the
+//               intrinsic density, smooth across the column's surface, Fourtakas et al. 2019 correction)
+//   momentum    dv_i/dt = -sum_j m~_j (p_i/rho~_i^2 + p_j/rho~_j^2 + Pi_ij) grad W_ij + viscous + g
+//               with m~_j = rho~_j V_j: the WCSPH operator on intrinsic fields, = -grad p / rho~_i, which is
+//               -phi_l grad p / rho_l: the fluid's pressure force plus the reaction +phi_s grad p of Eq. (13).
+//   walls       Adami et al. 2012 on intrinsic densities (p_w from sum p W + g . sum rho~ r W), V_w = dx^2.
+// Soil: SoilSolver with the effective stress initialised from the buoyant weight, and the buoyancy
+//   -grad p / rho~_s (models/buoyancy.hpp: exact for linear pressure fields) as its external acceleration.
+// Drag (models/darcy_drag.hpp): every overlapping soil-water pair (k, j) exchanges over dt the momentum
+//   J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),  m* = rho_s rho_l / (rho_s + rho_l),
+//   1/tau = C_d (1/rho_s + 1/rho_l), C_d = phi_l,j^2 rho~_j g / k (Eq. 14): +J to the soil particle, -J to
+//   the water particle, so the total momentum is conserved to round-off; for dt << tau it is Eq. (13)'s
+//   C_d (v_l - v_s) dt, for dt >> tau it takes both phases to their common velocity without overshoot, so
+//   the time step is not limited by the drag (k = 5e-5 m/s in glycerine solution).
+// The gate holds the soil only; the water is at rest and hydrostatic on both of its sides before t = 0.
+#include "granval/sph/case.hpp"
+#include "granval/sph/integrator.hpp"
+#include "granval/sph/models/buoyancy.hpp"
+#include "granval/sph/models/darcy_drag.hpp"
+#include "granval/sph/neighbours.hpp"
+#include "granval/sph/setup.hpp"
+#include "granval/sph/soil_solver.hpp"
+#include "granval/sph/tait.hpp"
+#include "granval/sph/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace granval::sph {
+
+/// Pore-pressure statistics of the water inside the granular mass (diagnostics).
+struct PorePressureSummary {
+    double excess_min = 0, excess_max = 0, excess_mean = 0; ///< Pa
+    double fluid_fraction_mean = 1;                         ///< -
+    std::size_t particles = 0;                              ///< water particles counted as inside
+};
+
+template <int Dim, class Real, class Kernel>
+class TwoFluidSolver {
+public:
+    static_assert(Dim == 2, "the two-fluid solver is plane strain");
+    using Set = ParticleSet<Dim, Real>;
+    using Integrator = KickDriftKick<Dim, Real>;
+
+    explicit TwoFluidSolver(const CaseSpec& c)
+        : case_(c), soil_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
+          eos_{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed), static_cast<Real>(c.eos_gamma)},
+          gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
+          drag_(DarcyDrag<Real>::from(static_cast<Real>(c.pore.hydraulic_conductivity))),
+          grain_density_(static_cast<Real>(c.soil.density)), viscosity_(static_cast<Real>(c.dynamic_viscosity)),
+          no_slip_(c.wall_condition != "free_slip"), kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
+        criteria_.cfl = static_cast<Real>(c.cfl);
+        volume0_ = static_cast<Real>(c.dx * c.dx);
+        const double margin = c.wall_layers * c.dx + 2.0 * kernel_.support();
+        grid_ = CellGrid<Dim, Real>(
+            Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
+            Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
+                            static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
+            kernel_.support());
+    }
+    TwoFluidSolver(const TwoFluidSolver&) = delete;
+    TwoFluidSolver& operator=(const TwoFluidSolver&) = delete;
+
+    /// Soil column with its buoyant geostatic stress, water layer and tank walls; the water masses follow
+    /// from the soil's solid fraction (header comment), so the water starts exactly hydrostatic.
+    void initialise() {
+        soil_.initialise();
+        water_ = Set{};
+        wall_ = Set{};
+        build_particles(case_, eos_, water_, wall_);
+        water_.name = "water";
+        wall_.name = "water_wall";
+        wall_cells_.build(grid_, wall_);
+        water_cells_.build(grid_, water_);
+        mixture_fractions();
+        for (std::size_t i = 0; i < water_.size(); ++i) {
+            water_.rho[i] *= phi_l_[i]; // hydrostatic intrinsic density x phi_l
+            water_.m[i] = water_.rho[i] * volume0_;
+        }
+        update_forces();
+    }
+
+    /// Removes or starts lifting the gate at t = 0 (the soil's).
+    void release() {
+        soil_.release();
+        update_forces();
+    }
+
+    /// Damped settling of both phases from t = -duration to t = 0 (as WaterSolver::relax), then zero velocity.
+    void relax(double duration) {
+        if (!(duration > 0.0)) return;
+        time_ = -duration;
+        const double tau = duration / 20.0;
+        while (time_ < -1e-12 * duration) {
+            const Real dt = step(static_cast<Real>(-time_));
+            const Real damp = static_cast<Real>(std::exp(-static_cast<double>(dt) / tau));
+            for (Set* s : {&soil_.soil(), &water_})
+                for (int d = 0; d < Dim; ++d)
+                    for (Real& v : s->v[d]) v *= damp;
+        }
+        for (Set* s : {&soil_.soil(), &water_})
+            for (int d = 0; d < Dim; ++d) std::fill(s->v[d].begin(), s->v[d].end(), Real(0));
+        for (Real& e : soil_.state().plastic_strain) e = 0;
+        std::fill(soil_.state().solid_fraction.begin(), soil_.state().solid_fraction.end(),
+                  static_cast<Real>(case_.soil.solid_fraction));
+        time_ = 0.0;
+    }
+
+    /// Advances by one step of at most max_dt; returns the step taken.
+    Real step(Real max_dt) {
+        const Real dt = std::min(stable_dt(), max_dt);
+        soil_.begin_step(dt);
+        Integrator::kick(water_, Real(0.5) * dt);
+        Integrator::drift_positions(water_, dt);
+        water_cells_.build(grid_, water_);
+        soil_.update_state(dt);
+        time_ += static_cast<double>(dt); // the state below is that of t + dt
+        mixture_fractions(); // at the drifted positions, with the soil's new solid fractions
+        intrinsic_density();
+        water_density_rate();
+        Integrator::drift_density(water_, dt);
+        update_forces_after_soil_state();
+        soil_.end_step(dt);
+        Integrator::kick(water_, Real(0.5) * dt);
+        exchange_drag(dt);
+        ++steps_;
+        last_dt_ = dt;
+        return dt;
+    }
+
+    /// The soil's elastic and force limits and the water's acoustic, viscous and force limits; no drag limit.
+    [[nodiscard]] Real stable_dt() const {
+        const auto [vmax, amax] = max_speed_and_acceleration(water_);
+        const Real nu = viscosity_ / eos_.reference_density;
+        return std::min(soil_.stable_dt(), criteria_.limits(kernel_.h, eos_.sound_speed, vmax, nu, amax).min());
+    }
+
+    /// First non-finite field of either phase, as text naming the particle; empty when all are finite.
+    [[nodiscard]] std::string find_non_finite() const {
+        if (std::string s = soil_.find_non_finite(); !s.empty()) return s;
+        for (std::size_t i = 0; i < water_.size(); ++i) {
+            const char* field = nullptr;
+            if (!std::isfinite(water_.rho[i])) field = "density";
+            for (int d = 0; d < Dim && !field; ++d) {
+                if (!std::isfinite(water_.v[d][i])) field = "velocity";
+                else if (!std::isfinite(water_.x[d][i])) field = "position";
+            }
+            if (field)
+                return std::string(field) + " of water particle " + std::to_string(water_.id[i]) + " near (" +
+                       std::to_string(static_cast<double>(water_.x[0][i])) + ", " +
+                       std::to_string(static_cast<double>(water_.x[1][i])) + ") m";
+        }
+        return {};
+    }
+
+    /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that
+    /// of clear water at rest at the same depth (MODEL.md sec. 1).
+    [[nodiscard]] Real excess_pressure(std::size_t i) const {
+        return water_.p[i] - eos_.reference_density * static_cast<Real>(case_.gravity) *
+                                 (static_cast<Real>(case_.water_level) - water_.x[1][i]);
+    }
+
+    /// Statistics over the water particles inside the granular mass: where the interpolated solid fraction
+    /// is at least half the column's initial one.
+    [[nodiscard]] PorePressureSummary pore_pressure_summary() const {
+        PorePressureSummary s;
+        const Real inside = Real(0.5) * static_cast<Real>(case_.soil.solid_fraction);
+        double sum_p = 0, sum_phi = 0;
+        for (std::size_t i = 0; i < water_.size(); ++i) {
+            if (Real(1) - phi_l_[i] < inside) continue;
+            const double pe = static_cast<double>(excess_pressure(i));
+            if (s.particles == 0) s.excess_min = s.excess_max = pe;
+            s.excess_min = std::min(s.excess_min, pe);
+            s.excess_max = std::max(s.excess_max, pe);
+            sum_p += pe;
+            sum_phi += static_cast<double>(phi_l_[i]);
+            ++s.particles;
+        }
+        if (s.particles > 0) {
+            s.excess_mean = sum_p / static_cast<double>(s.particles);
+            s.fluid_fraction_mean = sum_phi / static_cast<double>(s.particles);
+        }
+        return s;
+    }
+
+    /// Shepard interpolation of the water's excess pore pressure at a point (NaN where no water is near).
+    [[nodiscard]] double excess_pressure_at(double px, double py) const {
+        const Vec<Dim, Real> p{{static_cast<Real>(px), static_cast<Real>(py)}};
+        double sw = 0.0, swp = 0.0;
+        water_cells_.for_each_range(p, [&](std::size_t b, std::size_t e) {
+            for (std::size_t j = b; j < e; ++j) {
+                const double dx = px - static_cast<double>(water_.x[0][j]), dy = py - static_cast<double>(water_.x[1][j]);
+                const double w = static_cast<double>(kernel_.W(static_cast<Real>(std::sqrt(dx * dx + dy * dy)))) *
+                                 static_cast<double>(water_.m[j] / water_.rho[j]);
+                sw += w;
+                swp += w * static_cast<double>(excess_pressure(j));
+            }
+        });
+        return sw > 0.0 ? swp / sw : std::nan("");
+    }
+
+    [[nodiscard]] double time() const { return time_; }
+    [[nodiscard]] long steps() const { return steps_; }
+    [[nodiscard]] Real last_dt() const { return last_dt_; }
+    [[nodiscard]] Set& soil() { return soil_.soil(); }
+    [[nodiscard]] const Set& soil() const { return soil_.soil(); }
+    /// The soil's walls (tank and gate): what the soil snapshot draws as "wall".
+    [[nodiscard]] const Set& wall() const { return soil_.wall(); }
+    [[nodiscard]] const SoilState<Real>& state() const { return soil_.state(); }
+    [[nodiscard]] SoilState<Real>& state() { return soil_.state(); }
+    [[nodiscard]] const SoilSolver<Dim, Real, Kernel>& soil_solver() const { return soil_; }
+    [[nodiscard]] Set& water() { return water_; }
+    [[nodiscard]] const Set& water() const { return water_; }
+    [[nodiscard]] const Set& water_wall() const { return wall_; }
+    /// phi_l of every water particle (indexed like water()).
+    [[nodiscard]] const std::vector<Real>& fluid_fraction() const { return phi_l_; }
+    /// Pore pressure and its gradient at every soil particle (indexed like soil()), from the last force update.
+    [[nodiscard]] const std::vector<Real>& soil_pore_pressure() const { return soil_p_; }
+    [[nodiscard]] const std::array<std::vector<Real>, Dim>& soil_pore_pressure_gradient() const { return soil_grad_p_; }
+    [[nodiscard]] const Kernel& kernel() const { return kernel_; }
+    [[nodiscard]] const TaitEquationOfState<Real>& eos() const { return eos_; }
+    [[nodiscard]] Real hydraulic_conductivity() const { return drag_.hydraulic_conductivity; }
+    /// Recomputes fractions and forces after fields were edited (tests).
+    void refresh() {
+        water_cells_.build(grid_, water_);
+        soil_.refresh();
+        update_forces();
+    }
+    /// Sets the water pressure field directly (tests: an exact hydrostatic field) and refreshes walls and
+    /// buoyancy from it, without the equation of state.
+    template <class F>
+    void impose_pressure(F&& pressure_of) {
+        for (std::size_t i = 0; i < water_.size(); ++i) water_.p[i] = pressure_of(water_.x[0][i], water_.x[1][i]);
+        water_wall_state();
+        buoyancy();
+    }
+    /// Applies the drag step alone over dt (tests: momentum conservation).
+    void drag_step(Real dt) { exchange_drag(dt); }
+
+private:
+    void update_forces() {
+        mixture_fractions();
+        intrinsic_density();
+        update_pressure();
+        water_wall_state();
+        buoyancy();
+        soil_.refresh();
+        water_acceleration();
+    }
+
+    /// As update_forces, inside a step, after the density drift (phi_l is that of the drifted positions,
+    /// computed in step()); the soil's own end_step() evaluates its forces after this.
+    void update_forces_after_soil_state() {
+        intrinsic_density();
+        update_pressure();
+        water_wall_state();
+        buoyancy();
+        water_acceleration();
+    }
+
+    /// The solid fraction soil particle k lends the mixture: its packing rho_k / rho~_s (kinematic: the
+    /// volume the grains really take), or its dilatancy state (the authors' code).
+    [[nodiscard]] Real solid_fraction_of(std::size_t k, const std::vector<Real>& state) const {
+        return kinematic_fraction_ ? soil_.soil().rho[k] / grain_density_ : state[k];
+    }
+
+    /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water particle.
+    void mixture_fractions() {
+        const Set& s = soil_.soil();
+        const auto& phi = soil_.state().solid_fraction;
+        const CellList<Dim, Real>& soil_cells = soil_.cells();
+        const std::size_t ns = s.size(), nw = wall_.size(), n = water_.size();
+        soil_volume_.resize(ns);
+        for (std::size_t k = 0; k < ns; ++k) soil_volume_[k] = s.m[k] / s.rho[k];
+        wall_phi_.assign(nw, Real(0));
+#pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
+        for (std::size_t w = 0; w < nw; ++w) {
+            const Vec<Dim, Real> xw = wall_.position(w);
+            Real sw = 0, sp = 0;
+            soil_cells.for_each_range(xw, [&](std::size_t b, std::size_t e) {
+                for (std::size_t k = b; k < e; ++k) {
+                    const Real dx = xw[0] - s.x[0][k], dy = xw[1] - s.x[1][k];
+                    const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k];
+                    sw += wk;
+                    sp += wk * solid_fraction_of(k, phi);
+                }
+            });
+            wall_phi_[w] = sw > Real(0) ? sp / sw : Real(0);
+        }
+        phi_l_.resize(n);
+        const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
+#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
+        for (std::size_t i = 0; i < n; ++i) {
+            const Vec<Dim, Real> xi = water_.position(i);
+            Real phis = 0;
+            soil_cells.for_each_range(xi, [&](std::size_t b, std::size_t e) {
+                for (std::size_t k = b; k < e; ++k) {
+                    const Real dx = xi[0] - s.x[0][k], dy = xi[1] - s.x[1][k];
+                    phis += kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
+                }
+            });
+            // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so the
+            // interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
+            Real norm = 0;
+            water_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi[0] - water_.x[0][j], dy = xi[1] - water_.x[1][j];
+                    norm += kernel_.W(std::sqrt(dx * dx + dy * dy)) * water_.m[j] / water_.rho[j];
+                }
+            });
+            wall_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
+                for (std::size_t w = b; w < e; ++w) {
+                    const Real dx = xi[0] - wall_.x[0][w], dy = xi[1] - wall_.x[1][w];
+                    const Real wv = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
+                    phis += wv * wall_phi_[w];
+                    norm += wv;
+                }
+            });
+            phi_l_[i] = std::clamp(Real(1) - phis / norm, floor, Real(1));
+        }
+        // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
+        // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
+        // noise of the soil's positions, which the stiff water would otherwise turn into pressure noise.
+        if (phi_by_id_.empty()) {
+            phi_by_id_.assign(n, Real(1));
+            for (std::size_t i = 0; i < n; ++i) phi_by_id_[static_cast<std::size_t>(water_.id[i])] = phi_l_[i];
+            phi_time_ = time_;
+        }
+        const Real tau = static_cast<Real>(case_.pore.fraction_relaxation_time);
+        const Real keep = tau > Real(0) ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau))) : Real(0);
+        phi_time_ = time_;
+        for (std::size_t i = 0; i < n; ++i) {
+            Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
+            state = phi_l_[i] + (state - phi_l_[i]) * keep;
+            phi_l_[i] = state;
+        }
+    }
+
+    /// rho~ = rho / phi_l and V = m / rho of every water particle.
+    void intrinsic_density() {
+        const std::size_t n = water_.size();
+        rho_t_.resize(n);
+        volume_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            rho_t_[i] = water_.rho[i] / phi_l_[i];
+            volume_[i] = water_.m[i] / water_.rho[i];
+        }
+    }
+
+    void update_pressure() {
+        const std::size_t n = water_.size();
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+        for (std::size_t i = 0; i < n; ++i) water_.p[i] = eos_.pressure(rho_t_[i]);
+    }
+
+    /// Adami et al. 2012 on the intrinsic density: p_w = (sum p W + g . sum rho~ r W) / sum W, clamped at 0;
+    /// rho~_w from the equation of state; ghost velocities for the viscous terms.
+    void water_wall_state() {
+        const std::size_t nw = wall_.size();
+        wall_rho_t_.resize(nw);
+        for (int d = 0; d < Dim; ++d) ghost_v_[d].resize(nw);
+#pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
+        for (std::size_t w = 0; w < nw; ++w) {
+            const Vec<Dim, Real> xw = wall_.position(w);
+            Real sw = 0, sp = 0, srg = 0, svx = 0, svy = 0;
+            water_cells_.for_each_range(xw, [&](std::size_t b, std::size_t e) {
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xw[0] - water_.x[0][j], dy = xw[1] - water_.x[1][j];
+                    const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy));
+                    sw += wk;
+                    sp += wk * water_.p[j];
+                    srg += wk * rho_t_[j] * (gravity_[0] * dx + gravity_[1] * dy);
+                    svx += wk * water_.v[0][j];
+                    svy += wk * water_.v[1][j];
+                }
+            });
+            if (sw > Real(0)) {
+                wall_.p[w] = std::max(Real(0), (sp + srg) / sw);
+                const Real vx = svx / sw, vy = svy / sw;
+                ghost_v_[0][w] = no_slip_ ? -vx : vx;
+                ghost_v_[1][w] = no_slip_ ? -vy : vy;
+            } else {
+                wall_.p[w] = 0;
+                ghost_v_[0][w] = ghost_v_[1][w] = 0;
+            }
+            wall_rho_t_[w] = eos_.density(wall_.p[w]);
+        }
+    }
+
+    /// Pore pressure and its gradient at every soil particle (linear least-squares fit of the water and wall
+    /// pressures, models/buoyancy.hpp), and the buoyancy -grad p / rho~_s as the soil's external acceleration.
+    void buoyancy() {
+        const Set& s = soil_.soil();
+        const std::size_t ns = s.size();
+        auto& ext = soil_.external_acceleration();
+        for (int d = 0; d < Dim; ++d) {
+            ext[d].assign(ns, Real(0));
+            soil_grad_p_[d].assign(ns, Real(0));
+        }
+        soil_p_.assign(ns, Real(0));
+#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
+        for (std::size_t k = 0; k < ns; ++k) {
+            const Vec<Dim, Real> xk = s.position(k);
+            LinearFit2<Real> fit;
+            water_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = water_.x[0][j] - xk[0], dy = water_.x[1][j] - xk[1];
+                    const Real w = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume_[j];
+                    if (w > Real(0)) fit.add(w, dx, dy, water_.p[j]);
+                }
+            });
+            wall_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
+                for (std::size_t w = b; w < e; ++w) {
+                    const Real dx = wall_.x[0][w] - xk[0], dy = wall_.x[1][w] - xk[1];
+                    const Real wt = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
+                    if (wt > Real(0)) fit.add(wt, dx, dy, wall_.p[w]);
+                }
+            });
+            const auto r = fit.solve();
+            if (!r.ok) continue; // no water around: no buoyancy (reported by the pore-pressure field as 0)
+            soil_p_[k] = r.value;
+            const Vec<Dim, Real> a = buoyancy_acceleration(r.gradient, grain_density_);
+            for (int d = 0; d < Dim; ++d) {
+                soil_grad_p_[d][k] = r.gradient[d];
+                ext[d][k] = a[d];
+            }
+        }
+    }
+
+    /// Continuity on the apparent density with delta-SPH on the intrinsic one (header comment).
+    void water_density_rate() {
+        const std::size_t n = water_.size();
+        const Real c0 = eos_.sound_speed;
+        const Real delta_term = Real(2) * static_cast<Real>(case_.density_diffusion) * kernel_.h * c0;
+        const Real hydro = eos_.reference_density / (c0 * c0);
+        const Real gx = gravity_[0], gy = gravity_[1];
+        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(), *fvy = water_.v[1].data();
+        const Real *vol = volume_.data(), *rt = rho_t_.data();
+        const Real *wx = wall_.x[0].data(), *wy = wall_.x[1].data();
+        const Real wvol = volume0_;
+#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
+        for (std::size_t i = 0; i < n; ++i) {
+            const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], rti = rt[i];
+            Real div = 0, diff = 0;
+            const Vec<Dim, Real> pos{{xi, yi}};
+            water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+#pragma omp simd reduction(+ : div, diff)
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi - fx[j], dy = yi - fy[j];
+                    const Real F = kernel_.F(std::sqrt(dx * dx + dy * dy));
+                    const Real vr = (vxi - fvx[j]) * dx + (vyi - fvy[j]) * dy;
+                    const Real rho_h = -hydro * (gx * dx + gy * dy);
+                    div += vol[j] * vr * F;
+                    diff += vol[j] * (rt[j] - rti - rho_h) * F;
+                }
+            });
+            wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+#pragma omp simd reduction(+ : div)
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi - wx[j], dy = yi - wy[j];
+                    div += wvol * (vxi * dx + vyi * dy) * kernel_.F(std::sqrt(dx * dx + dy * dy)); // walls at rest
+                }
+            });
+            water_.drho[i] = water_.rho[i] * div - phi_l_[i] * delta_term * diff;
+        }
+    }
+
+    /// WCSPH momentum on intrinsic fields (header comment): pressure, Monaghan artificial viscosity, Morris
+    /// laminar viscosity, gravity. Drag is applied separately (exchange_drag).
+    void water_acceleration() {
+        const std::size_t n = water_.size(), nw = wall_.size();
+        P_.resize(n);
+        inv_.resize(n);
+        mt_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            inv_[i] = Real(1) / rho_t_[i];
+            P_[i] = water_.p[i] * inv_[i] * inv_[i];
+            mt_[i] = rho_t_[i] * volume_[i];
+        }
+        wP_.resize(nw);
+        winv_.resize(nw);
+        wmt_.resize(nw);
+        for (std::size_t w = 0; w < nw; ++w) {
+            winv_[w] = Real(1) / wall_rho_t_[w];
+            wP_[w] = wall_.p[w] * winv_[w] * winv_[w];
+            wmt_[w] = wall_rho_t_[w] * volume0_;
+        }
+        const Real h = kernel_.h, eta2 = Real(0.01) * h * h;
+        const Real two_mu = Real(2) * viscosity_;
+        const Real half_alpha_c0_h = Real(0.5) * static_cast<Real>(case_.artificial_viscosity) * eos_.sound_speed * h;
+        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(), *fvy = water_.v[1].data();
+#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
+        for (std::size_t i = 0; i < n; ++i) {
+            const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], Pi = P_[i], invi = inv_[i];
+            Real ax = 0, ay = 0;
+            auto pair_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
+                                const Real* svy, const Real* sP, const Real* sinv, const Real* sm) {
+                Real sum_x = 0, sum_y = 0;
+#pragma omp simd reduction(+ : sum_x, sum_y)
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi - sx[j], dy = yi - sy[j];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real F = kernel_.F(std::sqrt(r2));
+                    const Real vx = vxi - svx[j], vy = vyi - svy[j];
+                    const Real vr = std::min(Real(0), vx * dx + vy * dy);
+                    const Real inv_r2 = Real(1) / (r2 + eta2);
+                    const Real coef = Pi + sP[j] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[j]);
+                    const Real visc = two_mu * invi * sinv[j] * r2 * inv_r2;
+                    const Real mF = sm[j] * F;
+                    sum_x += mF * (visc * vx - coef * dx);
+                    sum_y += mF * (visc * vy - coef * dy);
+                }
+                ax += sum_x;
+                ay += sum_y;
+            };
+            const Vec<Dim, Real> pos{{xi, yi}};
+            water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                pair_sum(b, e, fx, fy, fvx, fvy, P_.data(), inv_.data(), mt_.data());
+            });
+            wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                pair_sum(b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(), wP_.data(),
+                         winv_.data(), wmt_.data());
+            });
+            water_.a[0][i] = ax + gravity_[0];
+            water_.a[1][i] = ay + gravity_[1];
+        }
+    }
+
+    /// The momentum soil particle k receives from water particle j over dt (header comment); computed by the
+    /// same expression from both sides, so the two loops below exchange exactly opposite momenta.
+    [[nodiscard]] Vec<Dim, Real> drag_impulse(std::size_t k, std::size_t j, Real dt, Real g) const {
+        const Set& s = soil_.soil();
+        const Real dx = s.x[0][k] - water_.x[0][j], dy = s.x[1][k] - water_.x[1][j];
+        const Real w = soil_volume_[k] * volume_[j] * kernel_.W(std::sqrt(dx * dx + dy * dy));
+        if (!(w > Real(0))) return {};
+        const Real cd = drag_.coefficient(phi_l_[j], rho_t_[j], g);
+        const DragExchange<Dim, Real> ex =
+            relax_relative_velocity(velocity(s, k), velocity(water_, j), s.rho[k], water_.rho[j], cd, dt);
+        return ex.momentum_to_solid * w;
+    }
+
+    [[nodiscard]] static Vec<Dim, Real> velocity(const Set& s, std::size_t i) {
+        Vec<Dim, Real> v;
+        for (int d = 0; d < Dim; ++d) v[d] = s.v[d][i];
+        return v;
+    }
+
+    /// Darcy drag over dt: Jacobi over the pairs (all impulses from the velocities before the step), then
+    /// applied to both phases.
+    void exchange_drag(Real dt) {
+        Set& s = soil_.soil();
+        const std::size_t ns = s.size(), n = water_.size();
+        const Real g = static_cast<Real>(case_.gravity);
+        std::array<std::vector<Real>, Dim> dvs, dvw;
+        for (int d = 0; d < Dim; ++d) {
+            dvs[d].assign(ns, Real(0));
+            dvw[d].assign(n, Real(0));
+        }
+#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
+        for (std::size_t k = 0; k < ns; ++k) {
+            Vec<Dim, Real> J{};
+            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) {
+                for (std::size_t j = b; j < e; ++j) J += drag_impulse(k, j, dt, g);
+            });
+            for (int d = 0; d < Dim; ++d) dvs[d][k] = J[d] / s.m[k];
+        }
+        const CellList<Dim, Real>& soil_cells = soil_.cells();
+#pragma omp parallel for schedule(dynamic, 256) if (n > kSoilParallelThreshold)
+        for (std::size_t j = 0; j < n; ++j) {
+            Vec<Dim, Real> J{};
+            soil_cells.for_each_range(water_.position(j), [&](std::size_t b, std::size_t e) {
+                for (std::size_t k = b; k < e; ++k) J += drag_impulse(k, j, dt, g);
+            });
+            for (int d = 0; d < Dim; ++d) dvw[d][j] = -J[d] / water_.m[j];
+        }
+        for (int d = 0; d < Dim; ++d) {
+            for (std::size_t k = 0; k < ns; ++k) s.v[d][k] += dvs[d][k];
+            for (std::size_t j = 0; j < n; ++j) water_.v[d][j] += dvw[d][j];
+        }
+    }
+
+    CaseSpec case_;
+    SoilSolver<Dim, Real, Kernel> soil_;
+    Kernel kernel_;
+    TaitEquationOfState<Real> eos_;
+    Vec<Dim, Real> gravity_;
+    DarcyDrag<Real> drag_;
+    Real grain_density_, viscosity_;
+    bool no_slip_;
+    bool kinematic_fraction_;
+    Real volume0_ = 0;
+    TimeStepCriteria<Real> criteria_;
+    CellGrid<Dim, Real> grid_;
+    Set water_, wall_;
+    CellList<Dim, Real> water_cells_, wall_cells_;
+    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_, wall_rho_t_;
+    std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_;
+    std::array<std::vector<Real>, Dim> ghost_v_;
+    std::vector<Real> soil_p_;
+    std::array<std::vector<Real>, Dim> soil_grad_p_;
+    std::vector<Real> phi_by_id_; ///< filtered phi_l of every water particle, by id (water ids are 0..n-1)
+    double phi_time_ = 0.0;
+    double time_ = 0.0;
+    long steps_ = 0;
+    Real last_dt_ = 0;
+};
+
+} // namespace granval::sph

@@ -1,0 +1,158 @@
+// The two-fluid solver (two_fluid_solver.hpp) on states with known answers: a column in hydrostatic water
+// feels exactly its buoyant weight, the Darcy drag conserves momentum to round-off and relaxes the phases
+// without overshoot for any dt, a column behind its closed gate stays at rest, and the submerged case keys.
+#include "granval/core/error.hpp"
+#include "granval/sph/kernels.hpp"
+#include "granval/sph/models/buoyancy.hpp"
+#include "granval/sph/two_fluid_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace granval;
+using namespace granval::sph;
+
+namespace {
+const std::string kSubmerged =
+    "[tank]\nlength = 0.12\nheight = 0.1\n[water]\nlevel = 0.06\n[soil]\ncolumn_length = 0.032\ncolumn_height = 0.04\n"
+    "initial_solid_fraction = 0.6\nyoungs_modulus = 15e6\n[gate]\nremoval = \"kept\"\n"
+    "[sph]\ndx = 0.004\nkernel = \"cubic_spline\"\nsmoothing_ratio = 1.2\nwall_layers = 3\ncfl = 0.2\n"
+    "artificial_viscosity = 0.1\n[time]\nend = 1.0\n";
+
+CaseSpec submerged_case(const std::vector<std::string>& sets = {}) {
+    return resolve_case(config::parse(case_schema(), kSubmerged, "submerged", sets));
+}
+
+std::string error_of(const std::vector<std::string>& sets) {
+    try {
+        submerged_case(sets);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+using Solver = TwoFluidSolver<2, double, CubicSpline<2, double>>;
+} // namespace
+
+TEST(LinearFit, ReproducesALinearFieldExactly) {
+    LinearFit2<double> fit;
+    const double a = 3.0, bx = -2.0, by = 5.0;
+    for (int i = -3; i <= 3; ++i)
+        for (int j = -1; j <= 3; ++j) { // one-sided in y, like a particle next to a wall
+            const double dx = 0.001 * i + 1e-5 * j, dy = 0.001 * j;
+            fit.add(1.0 / (1.0 + i * i + j * j), dx, dy, a + bx * dx + by * dy);
+        }
+    const auto r = fit.solve();
+    ASSERT_TRUE(r.ok);
+    EXPECT_NEAR(r.value, a, 1e-12);
+    EXPECT_NEAR(r.gradient[0], bx, 1e-9);
+    EXPECT_NEAR(r.gradient[1], by, 1e-9);
+    LinearFit2<double> line; // collinear samples do not determine a gradient
+    for (int i = 0; i < 5; ++i) line.add(1.0, 0.001 * i, 0.0, 1.0);
+    EXPECT_FALSE(line.solve().ok);
+}
+
+TEST(TwoFluidSolver, ColumnInHydrostaticWaterFeelsExactlyItsBuoyantWeight) {
+    Solver solver(submerged_case());
+    solver.initialise();
+    const double rho_l = 1000.0, g = 9.81, level = 0.06;
+    // The exact hydrostatic field on every water particle; the walls extrapolate it (Adami), the soil fits it.
+    solver.impose_pressure([&](double, double y) { return rho_l * g * (level - y); });
+    const auto& gp = solver.soil_pore_pressure_gradient();
+    const auto& p = solver.soil_pore_pressure();
+    const auto& s = solver.soil();
+    ASSERT_GT(s.size(), 50u);
+    // Exact up to the walls' extrapolation, which weighs g.r with each water particle's intrinsic density,
+    // rho0 (1 + p / (rho0 c0^2)) = rho0 (1 + 4e-5) at the floor here, instead of the 1000 of the imposed field.
+    const double tol = 1e-4 * rho_l * g;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        // -grad p / rho~_s = +(rho~_l / rho~_s) g: every particle, in the corner, at the walls, at the top.
+        EXPECT_NEAR(gp[0][k], 0.0, tol) << "particle " << s.id[k];
+        EXPECT_NEAR(gp[1][k], -rho_l * g, tol) << "particle " << s.id[k];
+        EXPECT_NEAR(p[k], rho_l * g * (level - s.x[1][k]), tol * level);
+    }
+}
+
+TEST(TwoFluidSolver, InitialWaterIsHydrostaticAndFillsThePores) {
+    Solver solver(submerged_case());
+    solver.initialise();
+    const auto& w = solver.water();
+    const auto& phi = solver.fluid_fraction();
+    double inside = 0.0;
+    std::size_t n_in = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        EXPECT_NEAR(solver.excess_pressure(i), 0.0, 1e-6) << "water particle " << w.id[i];
+        if (w.x[0][i] < 0.02 && w.x[1][i] < 0.03) {
+            inside += phi[i];
+            ++n_in;
+        }
+    }
+    ASSERT_GT(n_in, 10u);
+    EXPECT_NEAR(inside / static_cast<double>(n_in), 0.4, 1e-9) << "phi_l = 1 - phi_s inside the column";
+}
+
+TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
+    Solver solver(submerged_case());
+    solver.initialise();
+    auto& s = solver.soil();
+    auto& w = solver.water();
+    for (std::size_t k = 0; k < s.size(); ++k) s.v[0][k] = 0.1;
+    auto momentum = [&] {
+        double px = 0.0;
+        for (std::size_t k = 0; k < s.size(); ++k) px += s.m[k] * s.v[0][k];
+        for (std::size_t i = 0; i < w.size(); ++i) px += w.m[i] * w.v[0][i];
+        return px;
+    };
+    const double p0 = momentum();
+    solver.drag_step(1e-5); // dt << tau: the explicit drag C_d (v_l - v_s)
+    EXPECT_NEAR(momentum(), p0, 1e-13 * std::abs(p0));
+    solver.drag_step(10.0); // dt >> tau (k = 5e-4: tau ~ 1e-4 s): relaxed, stable, still conserving
+    EXPECT_NEAR(momentum(), p0, 1e-13 * std::abs(p0));
+    double smin = 1.0, smax = -1.0, wmin = 1.0, wmax = -1.0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        smin = std::min(smin, s.v[0][k]);
+        smax = std::max(smax, s.v[0][k]);
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        wmin = std::min(wmin, w.v[0][i]);
+        wmax = std::max(wmax, w.v[0][i]);
+    }
+    // No velocity leaves the interval spanned before the step: the exchange is a convex averaging.
+    EXPECT_GE(smin, -1e-12);
+    EXPECT_LE(smax, 0.1 + 1e-12);
+    EXPECT_GE(wmin, -1e-12);
+    EXPECT_LE(wmax, 0.1 + 1e-12);
+    EXPECT_LT(smax - smin, 0.1) << "the soil's velocities were drawn towards the water's";
+}
+
+TEST(TwoFluidSolver, ColumnBehindClosedGateStaysAtRestInWater) {
+    Solver solver(submerged_case());
+    solver.initialise();
+    solver.release(); // removal = "kept": the gate stays
+    while (solver.time() < 0.05) solver.step(0.05 - solver.time());
+    double vmax = 0.0;
+    const auto& s = solver.soil();
+    for (std::size_t k = 0; k < s.size(); ++k) vmax = std::max(vmax, std::hypot(s.v[0][k], s.v[1][k]));
+    EXPECT_LT(vmax, 1e-3) << "m/s";
+    const PorePressureSummary pp = solver.pore_pressure_summary();
+    EXPECT_GT(pp.particles, 10u);
+    EXPECT_LT(std::abs(pp.excess_mean), 0.05 * 1000.0 * 9.81 * 0.04) << "Pa, against the hydrostatic 392 Pa at the base";
+}
+
+TEST(TwoFluidCase, SubmergedKeysAndErrors) {
+    const CaseSpec c = submerged_case();
+    EXPECT_TRUE(c.submerged());
+    EXPECT_DOUBLE_EQ(c.pore.hydraulic_conductivity, 5e-4);
+    EXPECT_GE(c.sound_speed, 20.0) << "at least the soil's P-wave speed";
+    const CaseSpec kc = submerged_case({"fluid.hydraulic_conductivity=0", "soil.initial_solid_fraction=0.55"});
+    EXPECT_TRUE(kc.pore.kozeny_carman);
+    EXPECT_NEAR(kc.pore.hydraulic_conductivity, 1.77e-3, 0.01e-3) << "Eq. (15) with Table I values";
+    EXPECT_NE(error_of({"water.level=0.03"}).find("water.level"), std::string::npos);
+    EXPECT_NE(error_of({"fluid.hydraulic_conductivity=-1"}).find("fluid.hydraulic_conductivity"), std::string::npos);
+    EXPECT_NE(error_of({"soil.initial_solid_fraction=1.2"}).find("soil.initial_solid_fraction"), std::string::npos);
+    EXPECT_NE(error_of({"soil.equilibrium_solid_fraction=0"}).find("soil.equilibrium_solid_fraction"), std::string::npos);
+    EXPECT_NE(error_of({"water.column_length=0.05", "water.column_height=0.08"}).find("water.column_length"),
+              std::string::npos);
+}
