@@ -109,7 +109,7 @@ const config::Schema& case_schema() {
                .choices = {"kinematic", "dilatancy_state"}});
         s.add({.key = "fluid.fraction_relaxation_time", .kind = Kind::Real, .unit = "s",
                .doc = "time constant with which a water particle's volume fraction phi_l follows the soil around it (a "
-                      "low-pass filter of the particle noise of the soil; docs/models.md); 0 = none", .default_value = 1e-3,
+                      "low-pass filter of the particle noise of the soil; docs/models.md); 0 = none (recommended)", .default_value = 0.0,
                .min = 0.0});
         s.add({.key = "fluid.eos_gamma", .kind = Kind::Real, .unit = "-", .doc = "exponent of the Tait equation of state",
                .default_value = 7.0, .min = 1.0, .max = 10.0});

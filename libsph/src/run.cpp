@@ -532,6 +532,7 @@ private:
         sum.time = solver_.time();
         sum.wall_time = wall;
         sum.particles = solver_.soil().size();
+        if constexpr (kTwoFluid) sum.particles += solver_.water().size(); // both phases step
         sum.particle_steps_per_second = particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall);
         double duration = std::nan("");
         CollapseDurationOptions copt;

@@ -38,7 +38,7 @@ struct PoreFluidSpec {
     double grain_diameter = 300e-6;       ///< m, d of Eq. (15)
     double min_fluid_fraction = 0.2;      ///< floor of phi_l where the solid-fraction sum overshoots
     std::string volume_fraction = "kinematic"; ///< "kinematic" (rho_s / rho~_s) or "dilatancy_state" (phi of Eq. 8)
-    double fraction_relaxation_time = 1e-3; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
+    double fraction_relaxation_time = 0.0; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
 };
 
 /// The gate that holds the column face until t = 0.

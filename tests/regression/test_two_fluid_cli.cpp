@@ -1,0 +1,82 @@
+// `granval simulate` on the submerged collapse (two_fluid_solver.hpp): the paper's water cases at a coarse
+// resolution for 0.3 s, asserting the sign of the excess pore pressure inside the column that the paper
+// reports (Wang et al. 2017 Figs. 11 and 15: positive for the loose packing, which compacts; negative for the
+// dense one, which dilates), the direction in which the water fraction moves, and the run's outputs.
+#include "cli_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+using namespace granval::test;
+namespace fs = std::filesystem;
+
+namespace {
+struct PorePressureRun {
+    double mean_excess = 0;       ///< Pa, time average over the outputs after t = 0 of the column mean
+    double fluid_fraction_0 = 0;  ///< -, mean phi_l inside the column at t = 0
+    double fluid_fraction_end = 0;
+    std::map<std::string, std::vector<double>> diagnostics;
+};
+
+PorePressureRun run_case(const std::string& name) {
+    // dx = 5 mm (12 x 16 soil, 48 x 20 water particles), E = 15 MPa (a tenth of Table I: 3.2x longer elastic
+    // time steps, docs/validation.md), one thread: about 30 s each on a quiet core.
+    const fs::path out = fresh_dir("two_fluid_" + name);
+    const Result r = run("simulate " + source("data/cases/" + name + ".toml") + " --out " + out.string() +
+                         " --dx 0.005 --end-time 0.3 --quiet --set output.particles=false --set output.interval=0.01"
+                         " --set soil.youngs_modulus=15e6 --set sph.threads=1");
+    EXPECT_EQ(r.code, 0) << r.output;
+    PorePressureRun p;
+    p.diagnostics = read_csv(out / "diagnostics.csv");
+    const auto& pe = p.diagnostics["excess_pore_pressure_mean"];
+    const auto& phi = p.diagnostics["water_fraction_mean"];
+    if (pe.size() < 2 || phi.size() < 2) {
+        ADD_FAILURE() << "diagnostics.csv of " << name << " lacks the pore-pressure columns";
+        return p;
+    }
+    p.mean_excess = std::accumulate(pe.begin() + 1, pe.end(), 0.0) / static_cast<double>(pe.size() - 1);
+    p.fluid_fraction_0 = phi.front();
+    p.fluid_fraction_end = phi.back();
+    const std::string js = read_text(out / "run.json");
+    EXPECT_NE(js.find("\"status\": \"complete\""), std::string::npos) << js;
+    EXPECT_NE(js.find("\"submerged\": true"), std::string::npos) << js;
+    const auto probes = read_csv(out / "probes.csv");
+    EXPECT_EQ(probes.count("excess_pore_pressure_0"), 1u);
+    EXPECT_EQ(probes.at("t").size(), pe.size());
+    return p;
+}
+} // namespace
+
+TEST(TwoFluidCollapse, LooseCompactsWithPositiveAndDenseDilatesWithNegativeExcessPorePressure) {
+    const PorePressureRun loose = run_case("water_loose");
+    const PorePressureRun dense = run_case("water_dense");
+    std::cout << "0-0.3 s mean excess pore pressure in the column: loose " << loose.mean_excess << " Pa, dense "
+              << dense.mean_excess << " Pa; phi_l loose " << loose.fluid_fraction_0 << " -> " << loose.fluid_fraction_end
+              << ", dense " << dense.fluid_fraction_0 << " -> " << dense.fluid_fraction_end << "\n";
+    RecordProperty("loose_mean_excess", std::to_string(loose.mean_excess));
+    RecordProperty("dense_mean_excess", std::to_string(dense.mean_excess));
+    EXPECT_GT(loose.mean_excess, 0.0) << "Pa: the loose packing compacts and expels its water";
+    EXPECT_LT(dense.mean_excess, 0.0) << "Pa: the dense packing dilates and draws water in";
+    EXPECT_LT(loose.fluid_fraction_end, loose.fluid_fraction_0) << "phi_l falls towards 1 - phi_eq = 0.42";
+    EXPECT_GT(dense.fluid_fraction_end, dense.fluid_fraction_0) << "phi_l rises towards 1 - phi_eq = 0.42";
+    // The dense column is held by its negative pore pressure: it moves far less than the loose one.
+    const double loose_front = loose.diagnostics.at("front_x").back(), dense_front = dense.diagnostics.at("front_x").back();
+    EXPECT_GT(loose_front - 0.06, 2.0 * (dense_front - 0.06)) << "m of runout after 0.3 s";
+}
+
+TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
+    const fs::path out = fresh_dir("two_fluid_bad");
+    const std::string c = "simulate " + source("data/cases/water_loose.toml") + " --out " + out.string() + " --quiet ";
+    for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+             {"--set water.level=0.05", "water.level"},
+             {"--set fluid.hydraulic_conductivity=-1e-4", "fluid.hydraulic_conductivity"},
+             {"--set soil.initial_solid_fraction=1.1", "soil.initial_solid_fraction"},
+             {"--set soil.equilibrium_solid_fraction=1.5", "soil.equilibrium_solid_fraction"}}) {
+        const Result r = run(c + set);
+        EXPECT_NE(r.code, 0) << set;
+        EXPECT_NE(r.output.find(key), std::string::npos) << set << ": " << r.output;
+        EXPECT_FALSE(fs::exists(out / "run.json")) << set << ": no output that looks complete";
+    }
+}
