@@ -330,6 +330,10 @@ private:
                     phis += kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
                 }
             });
+            if (!(phis > Real(0))) { // no soil within the support (most of the tank): clear water
+                phi_l_[i] = Real(1);
+                continue;
+            }
             // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so the
             // interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
             Real norm = 0;
@@ -576,37 +580,41 @@ private:
         return v;
     }
 
-    /// Darcy drag over dt: Jacobi over the pairs (all impulses from the velocities before the step), then
-    /// applied to both phases.
+    /// Darcy drag over dt: Jacobi over the pairs (all impulses from the velocities before the step), each
+    /// pair's impulse computed once and applied to both particles, so the exchange is exactly antisymmetric.
+    /// The soil particles run in parallel and keep their pairs' impulses; the water's share is added
+    /// serially in a fixed order (deterministic for any thread count).
     void exchange_drag(Real dt) {
         Set& s = soil_.soil();
         const std::size_t ns = s.size(), n = water_.size();
         const Real g = static_cast<Real>(case_.gravity);
-        std::array<std::vector<Real>, Dim> dvs, dvw;
-        for (int d = 0; d < Dim; ++d) {
-            dvs[d].assign(ns, Real(0));
-            dvw[d].assign(n, Real(0));
+        pair_start_.assign(ns + 1, 0);
+        // Candidate counts bound each soil particle's pairs: slots [pair_start_[k], pair_start_[k+1]).
+        for (std::size_t k = 0; k < ns; ++k) {
+            std::size_t count = 0;
+            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) { count += e - b; });
+            pair_start_[k + 1] = pair_start_[k] + count;
         }
+        pair_water_.resize(pair_start_[ns]);
+        for (int d = 0; d < Dim; ++d) pair_impulse_[d].resize(pair_start_[ns]);
 #pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
+            std::size_t slot = pair_start_[k];
             Vec<Dim, Real> J{};
             water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) J += drag_impulse(k, j, dt, g);
+                for (std::size_t j = b; j < e; ++j, ++slot) {
+                    const Vec<Dim, Real> Jkj = drag_impulse(k, j, dt, g);
+                    pair_water_[slot] = j;
+                    for (int d = 0; d < Dim; ++d) pair_impulse_[d][slot] = Jkj[d];
+                    J += Jkj;
+                }
             });
-            for (int d = 0; d < Dim; ++d) dvs[d][k] = J[d] / s.m[k];
-        }
-        const CellList<Dim, Real>& soil_cells = soil_.cells();
-#pragma omp parallel for schedule(dynamic, 256) if (n > kSoilParallelThreshold)
-        for (std::size_t j = 0; j < n; ++j) {
-            Vec<Dim, Real> J{};
-            soil_cells.for_each_range(water_.position(j), [&](std::size_t b, std::size_t e) {
-                for (std::size_t k = b; k < e; ++k) J += drag_impulse(k, j, dt, g);
-            });
-            for (int d = 0; d < Dim; ++d) dvw[d][j] = -J[d] / water_.m[j];
+            for (int d = 0; d < Dim; ++d) s.v[d][k] += J[d] / s.m[k];
         }
         for (int d = 0; d < Dim; ++d) {
-            for (std::size_t k = 0; k < ns; ++k) s.v[d][k] += dvs[d][k];
-            for (std::size_t j = 0; j < n; ++j) water_.v[d][j] += dvw[d][j];
+            water_dv_[d].assign(n, Real(0));
+            for (std::size_t q = 0; q < pair_water_.size(); ++q) water_dv_[d][pair_water_[q]] -= pair_impulse_[d][q];
+            for (std::size_t j = 0; j < n; ++j) water_.v[d][j] += water_dv_[d][j] / water_.m[j];
         }
     }
 
@@ -628,6 +636,8 @@ private:
     std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_;
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<Real> soil_p_;
+    std::vector<std::size_t> pair_start_, pair_water_;   ///< drag pairs of the step (exchange_drag)
+    std::array<std::vector<Real>, Dim> pair_impulse_, water_dv_;
     std::array<std::vector<Real>, Dim> soil_grad_p_;
     std::vector<Real> phi_by_id_; ///< filtered phi_l of every water particle, by id (water ids are 0..n-1)
     double phi_time_ = 0.0;
