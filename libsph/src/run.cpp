@@ -351,22 +351,38 @@ public:
     }
 
     RunSummary run() {
-        SignalGuard signals;
-        if (opt_.resume) throw Error("--resume: soil cases write no checkpoints yet; rerun without --resume");
         const auto start = std::chrono::steady_clock::now();
-        auto wall_now = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-        solver_.initialise();
-        if (spec_.relaxation > 0.0) {
-            log("relaxing behind the gate for " + config::format_real(spec_.relaxation) + " s before the release");
-            solver_.relax(spec_.relaxation);
+        double wall_before = 0.0; // wall time of earlier sessions (resume)
+        std::size_t outputs_done = 0;
+        double next_output = 0.0;
+        if (opt_.resume) {
+            CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
+            solver_.restore(ck);
+            diagnostics_.rows = std::move(ck.diagnostics);
+            probes_.rows = std::move(ck.probes);
+            profiles_.t = std::move(ck.profile_t);
+            profiles_.h = std::move(ck.profile_h);
+            profiles_.front = std::move(ck.profile_front);
+            outputs_done = ck.outputs;
+            next_output = ck.next_output;
+            wall_before = ck.wall_time;
+            log("resuming at step " + std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) + " s");
+        } else {
+            solver_.initialise();
+            if (spec_.relaxation > 0.0) {
+                log("relaxing behind the gate for " + config::format_real(spec_.relaxation) + " s before the release");
+                solver_.relax(spec_.relaxation);
+            }
+            solver_.release();
         }
-        solver_.release();
-        if (spec_.write_particles) writer_.emplace(opt_.out_dir, 0);
+        auto wall_now = [&] {
+            return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        };
+        if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
         Progress progress(opt_.quiet, spec_.end_time);
         const long steps_at_start = solver_.steps();
         const double eps = 1e-9 * spec_.output_interval;
-        std::size_t outputs_done = 0;
-        double next_output = 0.0;
+        double last_checkpoint = wall_now();
         std::string failure;
         try {
             for (;;) {
@@ -377,17 +393,22 @@ public:
                 }
                 if (solver_.time() >= spec_.end_time - eps) break;
                 if (const int sig = g_signal.load()) {
-                    finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start);
+                    write_checkpoint_now(outputs_done, next_output, wall_now());
+                    finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start, wall_before);
                     throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
                                       std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) +
-                                      " s; outputs so far are written (soil runs cannot be resumed yet)");
+                                      " s; checkpoint written, continue with --resume");
                 }
                 const double target = std::min(next_output, spec_.end_time);
                 solver_.step(static_cast<Real>(std::max(target - solver_.time(), 1e-30)));
                 if (solver_.steps() % 20 == 0) {
                     if (std::string bad = solver_.find_non_finite(); !bad.empty()) throw Error("non-finite " + bad);
                 }
-                progress.update(solver_.steps(), solver_.time(), static_cast<double>(solver_.last_dt()), solver_.soil().size());
+                progress.update(solver_.steps(), solver_.time(), static_cast<double>(solver_.last_dt()), particles());
+                if (wall_now() - last_checkpoint > spec_.checkpoint_interval) {
+                    write_checkpoint_now(outputs_done, next_output, wall_now());
+                    last_checkpoint = wall_now();
+                }
             }
         } catch (const Interrupted&) {
             throw;
@@ -400,10 +421,11 @@ public:
         }
         progress.done();
         if (!failure.empty()) {
-            finish("failed", failure, wall_now(), steps_at_start);
+            finish("failed", failure, wall_now(), steps_at_start, wall_before);
             throw Error(failure);
         }
-        return finish("complete", "", wall_now(), steps_at_start);
+        fs::remove(opt_.out_dir / "checkpoint.h5");
+        return finish("complete", "", wall_now(), steps_at_start, wall_before);
     }
 
 private:
@@ -524,16 +546,39 @@ private:
         return profiles_.series(spec_, opt_, "soil", spec_.soil.column_height, spec_.soil.column_length);
     }
 
-    RunSummary finish(const std::string& status, const std::string& message, double wall, long steps_at_start) {
+    /// Particles that step: the soil, and the water of a submerged case.
+    std::size_t particles() const {
+        if constexpr (kTwoFluid) return solver_.soil().size() + solver_.water().size();
+        else return solver_.soil().size();
+    }
+
+    void write_checkpoint_now(std::size_t outputs, double next_output, double wall) {
+        CheckpointData<Dim, Real> ck;
+        solver_.save(ck);
+        ck.time = solver_.time();
+        ck.steps = solver_.steps();
+        ck.outputs = outputs;
+        ck.next_output = next_output;
+        ck.wall_time = wall;
+        ck.diagnostics = diagnostics_.rows;
+        ck.probes = probes_.rows;
+        ck.profile_t = profiles_.t;
+        ck.profile_h = profiles_.h;
+        ck.profile_front = profiles_.front;
+        write_checkpoint(opt_.out_dir / "checkpoint.h5", ck, cfg_);
+    }
+
+    RunSummary finish(const std::string& status, const std::string& message, double wall, long steps_at_start,
+                      double wall_before) {
         if (writer_) writer_->finish();
         RunSummary sum;
         sum.status = status;
         sum.steps = solver_.steps();
         sum.time = solver_.time();
         sum.wall_time = wall;
-        sum.particles = solver_.soil().size();
-        if constexpr (kTwoFluid) sum.particles += solver_.water().size(); // both phases step
-        sum.particle_steps_per_second = particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall);
+        sum.particles = particles();
+        sum.particle_steps_per_second =
+            particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
         double duration = std::nan("");
         CollapseDurationOptions copt;
         if (profiles_.t.size() >= 2) {

@@ -80,3 +80,27 @@ TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
         EXPECT_FALSE(fs::exists(out / "run.json")) << set << ": no output that looks complete";
     }
 }
+
+TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
+    // Covers the soil's checkpoint too (SoilSolver::save/restore: stress, plastic strain, solid fraction, gate).
+    const std::string args = "simulate " + source("data/cases/water_loose.toml") +
+                             " --dx 0.005 --end-time 0.08 --quiet --set output.particles=false --set output.interval=0.01"
+                             " --set soil.youngs_modulus=15e6 --set sph.threads=1";
+    const fs::path whole = fresh_dir("two_fluid_whole"), cut = fresh_dir("two_fluid_cut");
+    ASSERT_EQ(run(args + " --out " + whole.string()).code, 0);
+    const int code = run_and_interrupt(args + " --out " + cut.string(), cut / "case.resolved.toml", 2.0);
+    if (code == 0) GTEST_SKIP() << "the run finished before the signal; nothing to resume";
+    ASSERT_EQ(code, 130);
+    ASSERT_TRUE(fs::exists(cut / "checkpoint.h5"));
+    EXPECT_NE(read_text(cut / "run.json").find("interrupted"), std::string::npos);
+    const Result resumed = run(args + " --resume --out " + cut.string());
+    ASSERT_EQ(resumed.code, 0) << resumed.output;
+    EXPECT_FALSE(fs::exists(cut / "checkpoint.h5"));
+    const auto a = read_csv(whole / "diagnostics.csv"), b = read_csv(cut / "diagnostics.csv");
+    ASSERT_EQ(a.at("t").size(), b.at("t").size());
+    for (std::size_t i = 0; i < a.at("t").size(); ++i) {
+        EXPECT_NEAR(a.at("front_x")[i], b.at("front_x")[i], 1e-9) << i;
+        EXPECT_NEAR(a.at("kinetic_energy")[i], b.at("kinetic_energy")[i], 1e-6 * a.at("kinetic_energy")[i] + 1e-15) << i;
+        EXPECT_NEAR(a.at("excess_pore_pressure_mean")[i], b.at("excess_pore_pressure_mean")[i], 1e-3) << i;
+    }
+}

@@ -1,6 +1,7 @@
 #pragma once
-// Checkpoints for interruption and resume: the full integrator state of the fluid (x, v, a, rho, m, id
-// at step n, so the kick-drift-kick continues exactly), the output bookkeeping and the in-memory time
+// Checkpoints for interruption and resume: the full integrator state of the particle sets (x, v, a, rho,
+// m, id at step n, so the kick-drift-kick continues exactly), named per-particle state arrays of the solver
+// (the soil's stress, plastic strain, solid fraction, ...), the output bookkeeping and the in-memory time
 // series. The resolved case is stored with it; resuming under a different case is refused, except for the
 // keys that may change between sessions (time.end, output.checkpoint_interval, sph.threads).
 #include "granval/core/atomic_file.hpp"
@@ -10,6 +11,8 @@
 #include "granval/sph/particles.hpp"
 
 #include <filesystem>
+#include <map>
+#include <sstream>
 #include <set>
 #include <vector>
 
@@ -17,7 +20,9 @@ namespace granval::sph {
 
 template <int Dim, class Real>
 struct CheckpointData {
-    ParticleSet<Dim, Real> fluid;
+    ParticleSet<Dim, Real> fluid;                  ///< the water of a water-only run
+    std::vector<ParticleSet<Dim, Real>> sets;      ///< the sets of a granular run, by name (soil, wall, water)
+    std::map<std::string, std::vector<double>> fields; ///< named solver state arrays (granular runs)
     double time = 0.0;
     long steps = 0;
     std::size_t outputs = 0;
@@ -43,6 +48,46 @@ inline std::vector<std::vector<double>> read_table(hid_t g, const std::string& n
                        flat.begin() + static_cast<std::ptrdiff_t>((r + 1) * dims[1]));
     return rows;
 }
+template <int Dim, class Real>
+void write_set(hid_t f, const std::string& group, const ParticleSet<Dim, Real>& s) {
+    h5::Handle g = h5::create_group(f, group);
+    for (int d = 0; d < Dim; ++d) {
+        const std::string ax = std::to_string(d);
+        h5::write_dataset(g, "x" + ax, s.x[d]);
+        h5::write_dataset(g, "v" + ax, s.v[d]);
+        h5::write_dataset(g, "a" + ax, s.a[d]);
+    }
+    h5::write_dataset(g, "rho", s.rho);
+    h5::write_dataset(g, "m", s.m);
+    h5::write_dataset(g, "id", s.id);
+}
+
+template <int Dim, class Real>
+ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::string& name) {
+    h5::Handle g = h5::open_group(f, group);
+    ParticleSet<Dim, Real> s;
+    s.name = name;
+    const std::vector<double> rho = h5::read_dataset<double>(g, "rho");
+    const std::vector<double> m = h5::read_dataset<double>(g, "m");
+    const std::vector<std::int64_t> id = h5::read_dataset<std::int64_t>(g, "id");
+    std::array<std::vector<double>, Dim> x, v, a;
+    for (int d = 0; d < Dim; ++d) {
+        const std::string ax = std::to_string(d);
+        x[d] = h5::read_dataset<double>(g, "x" + ax);
+        v[d] = h5::read_dataset<double>(g, "v" + ax);
+        a[d] = h5::read_dataset<double>(g, "a" + ax);
+    }
+    for (std::size_t i = 0; i < id.size(); ++i) {
+        Vec<Dim, Real> pos;
+        for (int d = 0; d < Dim; ++d) pos[d] = static_cast<Real>(x[d][i]);
+        s.add(pos, static_cast<Real>(rho[i]), static_cast<Real>(m[i]), id[i]);
+        for (int d = 0; d < Dim; ++d) {
+            s.v[d][i] = static_cast<Real>(v[d][i]);
+            s.a[d][i] = static_cast<Real>(a[d][i]);
+        }
+    }
+    return s;
+}
 } // namespace detail
 
 template <int Dim, class Real>
@@ -56,17 +101,15 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData<Di
         h5::write_attribute(f, "outputs", static_cast<std::int64_t>(ck.outputs));
         h5::write_attribute(f, "next_output", ck.next_output);
         h5::write_attribute(f, "wall_time", ck.wall_time);
-        h5::Handle g = h5::create_group(f, "fluid");
-        const auto& s = ck.fluid;
-        for (int d = 0; d < Dim; ++d) {
-            const std::string ax = std::to_string(d);
-            h5::write_dataset(g, "x" + ax, s.x[d]);
-            h5::write_dataset(g, "v" + ax, s.v[d]);
-            h5::write_dataset(g, "a" + ax, s.a[d]);
+        detail::write_set(f, "fluid", ck.fluid);
+        std::string names;
+        for (const auto& set : ck.sets) {
+            detail::write_set(f, "set_" + set.name, set);
+            names += (names.empty() ? "" : ",") + set.name;
         }
-        h5::write_dataset(g, "rho", s.rho);
-        h5::write_dataset(g, "m", s.m);
-        h5::write_dataset(g, "id", s.id);
+        h5::write_attribute(f, "sets", names);
+        h5::Handle fg = h5::create_group(f, "fields");
+        for (const auto& [name, values] : ck.fields) h5::write_dataset(fg, name, values);
         detail::write_table(f, "diagnostics", ck.diagnostics);
         detail::write_table(f, "probes", ck.probes);
         detail::write_table(f, "profile_h", ck.profile_h);
@@ -106,27 +149,14 @@ CheckpointData<Dim, Real> read_checkpoint(const std::filesystem::path& path, con
     ck.outputs = static_cast<std::size_t>(h5::read_attribute_int(f, "outputs").value());
     ck.next_output = h5::read_attribute_double(f, "next_output").value();
     ck.wall_time = h5::read_attribute_double(f, "wall_time").value();
-    h5::Handle g = h5::open_group(f, "fluid");
-    auto& s = ck.fluid;
-    s.name = "fluid";
-    const std::vector<double> rho = h5::read_dataset<double>(g, "rho");
-    const std::vector<double> m = h5::read_dataset<double>(g, "m");
-    const std::vector<std::int64_t> id = h5::read_dataset<std::int64_t>(g, "id");
-    std::array<std::vector<double>, Dim> x, v, a;
-    for (int d = 0; d < Dim; ++d) {
-        const std::string ax = std::to_string(d);
-        x[d] = h5::read_dataset<double>(g, "x" + ax);
-        v[d] = h5::read_dataset<double>(g, "v" + ax);
-        a[d] = h5::read_dataset<double>(g, "a" + ax);
+    ck.fluid = detail::read_set<Dim, Real>(f, "fluid", "fluid");
+    if (const auto names = h5::read_attribute_string(f, "sets"); names && !names->empty()) {
+        std::stringstream ss(*names);
+        for (std::string name; std::getline(ss, name, ',');) ck.sets.push_back(detail::read_set<Dim, Real>(f, "set_" + name, name));
     }
-    for (std::size_t i = 0; i < id.size(); ++i) {
-        Vec<Dim, Real> pos;
-        for (int d = 0; d < Dim; ++d) pos[d] = static_cast<Real>(x[d][i]);
-        s.add(pos, static_cast<Real>(rho[i]), static_cast<Real>(m[i]), id[i]);
-        for (int d = 0; d < Dim; ++d) {
-            s.v[d][i] = static_cast<Real>(v[d][i]);
-            s.a[d][i] = static_cast<Real>(a[d][i]);
-        }
+    if (h5::exists(f, "fields")) {
+        h5::Handle fg = h5::open_group(f, "fields");
+        for (const std::string& name : h5::children(fg)) ck.fields[name] = h5::read_dataset<double>(fg, name);
     }
     ck.diagnostics = detail::read_table(f, "diagnostics");
     ck.probes = detail::read_table(f, "probes");

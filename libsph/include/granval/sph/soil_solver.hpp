@@ -23,6 +23,7 @@
 // in the wall normal (tangential kept, normal reversed) with the wall shear stress mirrored (-sigma_xy).
 // A basal Coulomb friction angle phi_b makes the floor free-slip with its shear stress capped at
 // tan(phi_b) |sigma_yy| (an approximation of a frictional base; docs/validation.md).
+#include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
 #include "granval/sph/models/dilatancy.hpp"
@@ -254,6 +255,81 @@ public:
     [[nodiscard]] const DruckerPrager<Real>& model() const { return model_; }
     [[nodiscard]] Real wave_speed() const { return wave_speed_; }
     [[nodiscard]] bool gate_in_place() const { return gate_in_place_; }
+    /// Adds the soil's complete state to a checkpoint (checkpoint.hpp): soil and wall sets (the gate may
+    /// be moving or gone), stress, plastic strain, solid fraction, the external acceleration, gate and clock.
+    template <class Checkpoint>
+    void save(Checkpoint& ck) const {
+        ck.sets.push_back(soil_);
+        ck.sets.back().name = "soil";
+        ck.sets.push_back(wall_);
+        ck.sets.back().name = "soil_wall";
+        const std::size_t n = soil_.size();
+        std::array<std::vector<double>, 4> sig;
+        for (auto& c : sig) c.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            sig[0][i] = static_cast<double>(state_.stress[i].xx);
+            sig[1][i] = static_cast<double>(state_.stress[i].yy);
+            sig[2][i] = static_cast<double>(state_.stress[i].zz);
+            sig[3][i] = static_cast<double>(state_.stress[i].xy);
+        }
+        ck.fields["soil_stress_xx"] = sig[0];
+        ck.fields["soil_stress_yy"] = sig[1];
+        ck.fields["soil_stress_zz"] = sig[2];
+        ck.fields["soil_stress_xy"] = sig[3];
+        ck.fields["soil_plastic_strain"] = std::vector<double>(state_.plastic_strain.begin(), state_.plastic_strain.end());
+        ck.fields["soil_solid_fraction"] = std::vector<double>(state_.solid_fraction.begin(), state_.solid_fraction.end());
+        for (int d = 0; d < Dim; ++d)
+            ck.fields["soil_external_a" + std::to_string(d)] = std::vector<double>(external_a_[d].begin(), external_a_[d].end());
+        ck.fields["soil_gate"] = {gate_in_place_ ? 1.0 : 0.0, gate_lifting_ ? 1.0 : 0.0};
+        ck.fields["soil_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_)};
+    }
+
+    /// Restores what save() wrote; the next step() continues the run exactly (to round-off).
+    template <class Checkpoint>
+    void restore(const Checkpoint& ck) {
+        auto set_named = [&](const std::string& name) -> const Set& {
+            for (const Set& set : ck.sets)
+                if (set.name == name) return set;
+            throw Error("checkpoint: no particle set '" + name + "'");
+        };
+        auto field = [&](const std::string& name, std::size_t size) -> const std::vector<double>& {
+            const auto it = ck.fields.find(name);
+            if (it == ck.fields.end() || it->second.size() != size)
+                throw Error("checkpoint: field '" + name + "' missing or of the wrong length");
+            return it->second;
+        };
+        soil_ = set_named("soil");
+        soil_.name = "soil";
+        wall_ = set_named("soil_wall");
+        wall_.name = "wall";
+        const std::size_t n = soil_.size();
+        const auto &xx = field("soil_stress_xx", n), &yy = field("soil_stress_yy", n), &zz = field("soil_stress_zz", n),
+                   &xy = field("soil_stress_xy", n), &ep = field("soil_plastic_strain", n),
+                   &phi = field("soil_solid_fraction", n);
+        state_ = {};
+        for (std::size_t i = 0; i < n; ++i) {
+            state_.stress.push_back({static_cast<Real>(xx[i]), static_cast<Real>(yy[i]), static_cast<Real>(zz[i]),
+                                     static_cast<Real>(xy[i])});
+            state_.plastic_strain.push_back(static_cast<Real>(ep[i]));
+            state_.solid_fraction.push_back(static_cast<Real>(phi[i]));
+        }
+        for (int d = 0; d < Dim; ++d) {
+            const auto it = ck.fields.find("soil_external_a" + std::to_string(d));
+            external_a_[d].clear();
+            if (it != ck.fields.end() && it->second.size() == n)
+                for (double a : it->second) external_a_[d].push_back(static_cast<Real>(a));
+        }
+        const auto& gate = field("soil_gate", 2);
+        gate_in_place_ = gate[0] != 0.0;
+        gate_lifting_ = gate[1] != 0.0;
+        const auto& clock = field("soil_clock", 3);
+        time_ = clock[0];
+        steps_ = static_cast<long>(clock[1]);
+        last_dt_ = static_cast<Real>(clock[2]);
+        build_soil_cells();
+        wall_cells_.build(grid_, wall_);
+    }
+
     /// Recomputes walls and accelerations after the state was edited (tests).
     void refresh() {
         build_soil_cells();

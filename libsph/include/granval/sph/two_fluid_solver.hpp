@@ -42,6 +42,7 @@
 //   C_d (v_l - v_s) dt, for dt >> tau it takes both phases to their common velocity without overshoot, so
 //   the time step is not limited by the drag (k = 5e-5 m/s in glycerine solution).
 // The gate holds the soil only; the water is at rest and hydrostatic on both of its sides before t = 0.
+#include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
 #include "granval/sph/models/buoyancy.hpp"
@@ -251,6 +252,45 @@ public:
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
     [[nodiscard]] const TaitEquationOfState<Real>& eos() const { return eos_; }
     [[nodiscard]] Real hydraulic_conductivity() const { return drag_.hydraulic_conductivity; }
+    /// Adds the complete state to a checkpoint: the soil's (SoilSolver::save), the water set, the filtered
+    /// water fractions and the clock. The tank walls of the water are rebuilt from the case on restore.
+    template <class Checkpoint>
+    void save(Checkpoint& ck) const {
+        soil_.save(ck);
+        ck.sets.push_back(water_);
+        ck.fields["water_phi_filter"] = std::vector<double>(phi_by_id_.begin(), phi_by_id_.end());
+        ck.fields["two_fluid_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_), phi_time_};
+    }
+
+    template <class Checkpoint>
+    void restore(const Checkpoint& ck) {
+        soil_.restore(ck);
+        water_ = Set{};
+        for (const Set& set : ck.sets)
+            if (set.name == "water") water_ = set;
+        if (water_.size() == 0) throw Error("checkpoint: no particle set 'water'");
+        Set scratch;
+        wall_ = Set{};
+        build_particles(case_, eos_, scratch, wall_);
+        wall_.name = "water_wall";
+        wall_cells_.build(grid_, wall_);
+        water_cells_.build(grid_, water_);
+        const auto phi = ck.fields.find("water_phi_filter");
+        const auto clock = ck.fields.find("two_fluid_clock");
+        if (phi == ck.fields.end() || clock == ck.fields.end() || clock->second.size() != 4)
+            throw Error("checkpoint: the two-fluid state (water_phi_filter, two_fluid_clock) is missing");
+        phi_by_id_.assign(phi->second.begin(), phi->second.end());
+        time_ = clock->second[0];
+        steps_ = static_cast<long>(clock->second[1]);
+        last_dt_ = static_cast<Real>(clock->second[2]);
+        phi_time_ = clock->second[3];
+        // The fractions, intrinsic densities and pressures of the restored positions (for outputs before the
+        // first step); the restored accelerations are kept, as evaluated with v_{n+1/2}.
+        mixture_fractions();
+        intrinsic_density();
+        update_pressure();
+    }
+
     /// Recomputes fractions and forces after fields were edited (tests).
     void refresh() {
         water_cells_.build(grid_, water_);
