@@ -108,6 +108,22 @@ struct ProfileRecorder {
     }
 };
 
+/// The run loop's part of a checkpoint, shared by both runners: clock, output bookkeeping, time series.
+template <class Checkpoint, class Solver, class Recorder>
+void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t outputs, double next_output, double wall,
+                        const TimeSeriesTable& diagnostics, const TimeSeriesTable& probes, const Recorder& profiles) {
+    ck.time = solver.time();
+    ck.steps = solver.steps();
+    ck.outputs = outputs;
+    ck.next_output = next_output;
+    ck.wall_time = wall;
+    ck.diagnostics = diagnostics.rows;
+    ck.probes = probes.rows;
+    ck.profile_t = profiles.t;
+    ck.profile_h = profiles.h;
+    ck.profile_front = profiles.front;
+}
+
 /// Particle-steps per second of one session of a run.
 inline double particle_steps_rate(long steps, std::size_t particles, double session_wall) {
     return session_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / session_wall : 0.0;
@@ -266,16 +282,7 @@ private:
     void write_checkpoint_now(std::size_t outputs, double next_output, double wall) {
         CheckpointData<Dim, Real> ck;
         ck.fluid = solver_.fluid();
-        ck.time = solver_.time();
-        ck.steps = solver_.steps();
-        ck.outputs = outputs;
-        ck.next_output = next_output;
-        ck.wall_time = wall;
-        ck.diagnostics = diagnostics_.rows;
-        ck.probes = probes_.rows;
-        ck.profile_t = profiles_.t;
-        ck.profile_h = profiles_.h;
-        ck.profile_front = profiles_.front;
+        record_bookkeeping(ck, solver_, outputs, next_output, wall, diagnostics_, probes_, profiles_);
         write_checkpoint(opt_.out_dir / "checkpoint.h5", ck, cfg_);
     }
 
@@ -555,16 +562,7 @@ private:
     void write_checkpoint_now(std::size_t outputs, double next_output, double wall) {
         CheckpointData<Dim, Real> ck;
         solver_.save(ck);
-        ck.time = solver_.time();
-        ck.steps = solver_.steps();
-        ck.outputs = outputs;
-        ck.next_output = next_output;
-        ck.wall_time = wall;
-        ck.diagnostics = diagnostics_.rows;
-        ck.probes = probes_.rows;
-        ck.profile_t = profiles_.t;
-        ck.profile_h = profiles_.h;
-        ck.profile_front = profiles_.front;
+        record_bookkeeping(ck, solver_, outputs, next_output, wall, diagnostics_, probes_, profiles_);
         write_checkpoint(opt_.out_dir / "checkpoint.h5", ck, cfg_);
     }
 

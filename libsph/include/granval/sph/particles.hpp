@@ -68,6 +68,25 @@ struct ParticleSet {
     }
 };
 
+/// The first particle of a set with a non-finite density, velocity or position, as text naming the field,
+/// the particle (`label` id) and where it is; empty when all are finite. Solvers add their own fields.
+template <int Dim, class Real>
+[[nodiscard]] std::string find_non_finite_particle(const ParticleSet<Dim, Real>& s, const std::string& label) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const char* field = nullptr;
+        if (!std::isfinite(s.rho[i])) field = "density";
+        for (int d = 0; d < Dim && !field; ++d) {
+            if (!std::isfinite(s.v[d][i])) field = "velocity";
+            else if (!std::isfinite(s.x[d][i])) field = "position";
+        }
+        if (field)
+            return std::string(field) + " of " + label + " particle " + std::to_string(s.id[i]) + " near (" +
+                   std::to_string(static_cast<double>(s.x[0][i])) + ", " + std::to_string(static_cast<double>(s.x[1][i])) +
+                   ") m";
+    }
+    return {};
+}
+
 /// Largest |v| and |a| of a set (time-step criteria).
 template <int Dim, class Real>
 [[nodiscard]] std::pair<Real, Real> max_speed_and_acceleration(const ParticleSet<Dim, Real>& s) {

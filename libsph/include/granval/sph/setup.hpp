@@ -3,12 +3,26 @@
 // Tait equation at the hydrostatic pressure, mass = density x dx^Dim), and the tank walls as `wall_layers`
 // layers of fixed particles below the floor and outside the side walls (corners filled).
 #include "granval/sph/case.hpp"
+#include "granval/sph/neighbours.hpp"
 #include "granval/sph/particles.hpp"
 #include "granval/sph/tait.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace granval::sph {
+
+/// The cell grid every solver of a tank case uses: the tank, its wall layers and one support around them,
+/// and room above the walls (as high again, at least 0.1 m) for splashes; cells of one support.
+template <int Dim, class Real>
+[[nodiscard]] CellGrid<Dim, Real> tank_grid(const CaseSpec& c, Real support) {
+    static_assert(Dim == 2);
+    const double margin = c.wall_layers * c.dx + 2.0 * static_cast<double>(support);
+    return CellGrid<Dim, Real>(Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
+                               Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
+                                               static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
+                               support);
+}
 
 template <int Dim, class Real>
 void build_particles(const CaseSpec& c, const TaitEquationOfState<Real>& eos, ParticleSet<Dim, Real>& fluid,

@@ -29,6 +29,7 @@
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/setup.hpp"
 #include "granval/sph/time_step.hpp"
 
 #include <algorithm>
@@ -90,12 +91,7 @@ public:
         criteria_.cfl = static_cast<Real>(c.cfl);
         wave_speed_ = model_.elastic_wave_speed(bulk_density_);
         w_dx_ = kernel_.W(static_cast<Real>(c.dx));
-        const double margin = c.wall_layers * c.dx + 2.0 * kernel_.support();
-        grid_ = CellGrid<Dim, Real>(
-            Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
-            Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
-                            static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
-            kernel_.support());
+        grid_ = tank_grid<Dim, Real>(c, kernel_.support());
     }
     SoilSolver(const SoilSolver&) = delete;
     SoilSolver& operator=(const SoilSolver&) = delete;
@@ -224,17 +220,11 @@ public:
 
     /// First non-finite field of the soil, as text naming the particle; empty when all are finite.
     [[nodiscard]] std::string find_non_finite() const {
+        if (std::string bad = find_non_finite_particle(soil_, "soil"); !bad.empty()) return bad;
         for (std::size_t i = 0; i < soil_.size(); ++i) {
-            const char* field = nullptr;
             const Tensor& s = state_.stress[i];
-            if (!std::isfinite(soil_.rho[i])) field = "density";
-            else if (!(std::isfinite(s.xx) && std::isfinite(s.yy) && std::isfinite(s.zz) && std::isfinite(s.xy))) field = "stress";
-            for (int d = 0; d < Dim && !field; ++d) {
-                if (!std::isfinite(soil_.v[d][i])) field = "velocity";
-                else if (!std::isfinite(soil_.x[d][i])) field = "position";
-            }
-            if (field)
-                return std::string(field) + " of soil particle " + std::to_string(soil_.id[i]) + " near (" +
+            if (!(std::isfinite(s.xx) && std::isfinite(s.yy) && std::isfinite(s.zz) && std::isfinite(s.xy)))
+                return "stress of soil particle " + std::to_string(soil_.id[i]) + " near (" +
                        std::to_string(static_cast<double>(soil_.x[0][i])) + ", " +
                        std::to_string(static_cast<double>(soil_.x[1][i])) + ") m";
         }

@@ -83,12 +83,7 @@ public:
           no_slip_(c.wall_condition != "free_slip"), kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
         criteria_.cfl = static_cast<Real>(c.cfl);
         volume0_ = static_cast<Real>(c.dx * c.dx);
-        const double margin = c.wall_layers * c.dx + 2.0 * kernel_.support();
-        grid_ = CellGrid<Dim, Real>(
-            Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
-            Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
-                            static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
-            kernel_.support());
+        grid_ = tank_grid<Dim, Real>(c, kernel_.support());
     }
     TwoFluidSolver(const TwoFluidSolver&) = delete;
     TwoFluidSolver& operator=(const TwoFluidSolver&) = delete;
@@ -170,19 +165,7 @@ public:
     /// First non-finite field of either phase, as text naming the particle; empty when all are finite.
     [[nodiscard]] std::string find_non_finite() const {
         if (std::string s = soil_.find_non_finite(); !s.empty()) return s;
-        for (std::size_t i = 0; i < water_.size(); ++i) {
-            const char* field = nullptr;
-            if (!std::isfinite(water_.rho[i])) field = "density";
-            for (int d = 0; d < Dim && !field; ++d) {
-                if (!std::isfinite(water_.v[d][i])) field = "velocity";
-                else if (!std::isfinite(water_.x[d][i])) field = "position";
-            }
-            if (field)
-                return std::string(field) + " of water particle " + std::to_string(water_.id[i]) + " near (" +
-                       std::to_string(static_cast<double>(water_.x[0][i])) + ", " +
-                       std::to_string(static_cast<double>(water_.x[1][i])) + ") m";
-        }
-        return {};
+        return find_non_finite_particle(water_, "water");
     }
 
     /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that

@@ -33,12 +33,7 @@ public:
           wall_condition_(c.wall_condition == "free_slip" ? WallCondition::FreeSlip : WallCondition::NoSlip) {
         criteria_.cfl = static_cast<Real>(c.cfl);
         wall_state_.volume = static_cast<Real>(std::pow(c.dx, Dim));
-        const double margin = c.wall_layers * c.dx + 2.0 * kernel_.support();
-        grid_ = CellGrid<Dim, Real>(
-            Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
-            Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
-                            static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
-            kernel_.support());
+        grid_ = tank_grid<Dim, Real>(c, kernel_.support());
     }
 
     WaterSolver(const WaterSolver&) = delete; // the cell lists point at grid_
@@ -107,19 +102,7 @@ public:
 
     /// First non-finite field of the fluid, as text naming the particle; empty when all are finite.
     [[nodiscard]] std::string find_non_finite() const {
-        for (std::size_t i = 0; i < fluid_.size(); ++i) {
-            const char* field = nullptr;
-            if (!std::isfinite(fluid_.rho[i])) field = "density";
-            for (int d = 0; d < Dim && !field; ++d) {
-                if (!std::isfinite(fluid_.v[d][i])) field = "velocity";
-                else if (!std::isfinite(fluid_.x[d][i])) field = "position";
-            }
-            if (field)
-                return std::string(field) + " of fluid particle " + std::to_string(fluid_.id[i]) + " near (" +
-                       std::to_string(static_cast<double>(fluid_.x[0][i])) + ", " +
-                       std::to_string(static_cast<double>(fluid_.x[1][i])) + ") m";
-        }
-        return {};
+        return find_non_finite_particle(fluid_, "fluid");
     }
 
     [[nodiscard]] double time() const { return time_; }
