@@ -124,6 +124,20 @@ void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t output
     ck.profile_front = profiles.front;
 }
 
+/// The inverse of record_bookkeeping, on resume.
+template <class Checkpoint, class Recorder>
+void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_output, double& wall, TimeSeriesTable& diagnostics,
+                         TimeSeriesTable& probes, Recorder& profiles) {
+    diagnostics.rows = std::move(ck.diagnostics);
+    probes.rows = std::move(ck.probes);
+    profiles.t = std::move(ck.profile_t);
+    profiles.h = std::move(ck.profile_h);
+    profiles.front = std::move(ck.profile_front);
+    outputs = ck.outputs;
+    next_output = ck.next_output;
+    wall = ck.wall_time;
+}
+
 /// Particle-steps per second of one session of a run.
 inline double particle_steps_rate(long steps, std::size_t particles, double session_wall) {
     return session_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / session_wall : 0.0;
@@ -150,14 +164,7 @@ public:
             solver_.fluid() = std::move(ck.fluid);
             solver_.prepare_restart();
             solver_.set_time(ck.time, ck.steps);
-            diagnostics_.rows = std::move(ck.diagnostics);
-            probes_.rows = std::move(ck.probes);
-            profiles_.t = std::move(ck.profile_t);
-            profiles_.h = std::move(ck.profile_h);
-            profiles_.front = std::move(ck.profile_front);
-            outputs_done = ck.outputs;
-            next_output = ck.next_output;
-            wall_before = ck.wall_time;
+            restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
             log("resuming at step " + std::to_string(ck.steps) + ", t = " + config::format_real(ck.time) + " s");
         } else {
             solver_.initialise();
@@ -365,14 +372,7 @@ public:
         if (opt_.resume) {
             CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
             solver_.restore(ck);
-            diagnostics_.rows = std::move(ck.diagnostics);
-            probes_.rows = std::move(ck.probes);
-            profiles_.t = std::move(ck.profile_t);
-            profiles_.h = std::move(ck.profile_h);
-            profiles_.front = std::move(ck.profile_front);
-            outputs_done = ck.outputs;
-            next_output = ck.next_output;
-            wall_before = ck.wall_time;
+            restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
             log("resuming at step " + std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) + " s");
         } else {
             solver_.initialise();
