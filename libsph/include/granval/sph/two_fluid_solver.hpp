@@ -37,7 +37,8 @@
 //   -grad p / rho~_s (models/buoyancy.hpp: exact for linear pressure fields) as its external acceleration.
 // Drag (models/darcy_drag.hpp): every overlapping soil-water pair (k, j) exchanges over dt the momentum
 //   J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),  m* = rho_s rho_l / (rho_s + rho_l),
-//   1/tau = C_d (1/rho_s + 1/rho_l), C_d = phi_l,j^2 rho~_j g / k (Eq. 14): +J to the soil particle, -J to
+//   1/tau = C_d (1/rho_s + 1/rho_l), C_d = phi_l,k^2 rho~_j g / k (Eq. 14, phi_l,k = 1 - rho_k/rho~_s the
+//   porosity of the pack at the grains): +J to the soil particle, -J to
 //   the water particle, so the total momentum is conserved to round-off; for dt << tau it is Eq. (13)'s
 //   C_d (v_l - v_s) dt, for dt >> tau it takes both phases to their common velocity without overshoot, so
 //   the time step is not limited by the drag (k = 5e-5 m/s in glycerine solution).
@@ -591,7 +592,10 @@ private:
         const Real dx = s.x[0][k] - water_.x[0][j], dy = s.x[1][k] - water_.x[1][j];
         const Real w = soil_volume_[k] * volume_[j] * kernel_.W(std::sqrt(dx * dx + dy * dy));
         if (!(w > Real(0))) return {};
-        const Real cd = drag_.coefficient(phi_l_[j], rho_t_[j], g);
+        // Eq. (14) with the porosity of the pack where the grains are (the soil particle's packing): a grain
+        // at the column's surface drags the clear water next to it as a grain of the pack, not with the
+        // phi_l = 1 of that water, which would make the drag largest outside the pack.
+        const Real cd = drag_.coefficient(Real(1) - s.rho[k] / grain_density_, rho_t_[j], g);
         const DragExchange<Dim, Real> ex =
             relax_relative_velocity(velocity(s, k), velocity(water_, j), s.rho[k], water_.rho[j], cd, dt);
         return ex.momentum_to_solid * w;
