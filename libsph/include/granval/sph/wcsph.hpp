@@ -80,23 +80,34 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
         const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], rhoi = frho[i];
         Real drho = 0;
         const Vec<Dim, Real> pos{{xi, yi}};
-        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-#pragma omp simd reduction(+ : drho)
+        // The source arrays are parameters, not captures: read through the closure, GCC cannot prove them
+        // loop-invariant and gathers them lane by lane.
+        auto fluid_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
+                             const Real* svy, const Real* srho, const Real* sm, const Real* svol) {
+            Real sum = 0;
+#pragma omp simd reduction(+ : sum)
             for (std::size_t j = b; j < e; ++j) {
-                const Real dx = xi - fx[j], dy = yi - fy[j];
+                const Real dx = xi - sx[j], dy = yi - sy[j];
                 const Real F = kernel.F(std::sqrt(dx * dx + dy * dy));
-                const Real vr = (vxi - fvx[j]) * dx + (vyi - fvy[j]) * dy;
+                const Real vr = (vxi - svx[j]) * dx + (vyi - svy[j]) * dy;
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
-                drho += (fm[j] * vr - delta_term * fvol[j] * (frho[j] - rhoi - rho_h)) * F;
+                sum += (sm[j] * vr - delta_term * svol[j] * (srho[j] - rhoi - rho_h)) * F;
             }
-        });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-#pragma omp simd reduction(+ : drho)
+            drho += sum;
+        };
+        auto wall_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
+                            const Real* svy, const Real* sm) {
+            Real sum = 0;
+#pragma omp simd reduction(+ : sum)
             for (std::size_t j = b; j < e; ++j) {
-                const Real dx = xi - wx[j], dy = yi - wy[j];
-                drho += wm[j] * ((vxi - wvx[j]) * dx + (vyi - wvy[j]) * dy) * kernel.F(std::sqrt(dx * dx + dy * dy));
+                const Real dx = xi - sx[j], dy = yi - sy[j];
+                sum += sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * kernel.F(std::sqrt(dx * dx + dy * dy));
             }
-        });
+            drho += sum;
+        };
+        fluid_cells.for_each_range(pos,
+                                   [&](std::size_t b, std::size_t e) { fluid_sum(b, e, fx, fy, fvx, fvy, frho, fm, fvol); });
+        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { wall_sum(b, e, wx, wy, wvx, wvy, wm); });
         fluid.drho[i] = drho;
     }
 }
