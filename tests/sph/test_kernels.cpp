@@ -74,6 +74,21 @@ TYPED_TEST(KernelTest, FIsTheRadialDerivativeOverR) {
     }
 }
 
+TYPED_TEST(KernelTest, GradientFactorIsFToRounding) {
+    using Real = decltype(TypeParam{}.h);
+    const TypeParam k{Real(0.02)};
+    const auto gradient = k.gradient_factor();
+    const double eps = std::is_same_v<Real, float> ? 1e-6 : 1e-14;
+    for (int i = 0; i <= 230; ++i) {
+        const Real r = static_cast<Real>(0.01 * i) * k.h; // past the support: both are exactly 0
+        const double f = static_cast<double>(k.F(r)), g = static_cast<double>(gradient(r));
+        EXPECT_NEAR(g, f, 8 * eps * std::abs(static_cast<double>(k.F(Real(0))))) << "r/h = " << 0.01 * i;
+        if (r >= k.support()) {
+            EXPECT_EQ(g, 0.0);
+        }
+    }
+}
+
 TEST(Kernels, GradientMomentOnALatticeIsNearMinusOneAtTheDefaultSmoothingRatio) {
     // The SPH gradient of f = x, sum_j V_j (x_j - x_i) dW_ij/dx_i, is 1 for a consistent kernel; the default
     // h = 2 dx gets within 0.1 % on a square lattice (h = 1.3 dx: 2.6 % short).

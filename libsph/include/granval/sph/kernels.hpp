@@ -32,6 +32,19 @@ struct WendlandC2 {
         const Real a = std::max(Real(0), Real(1) - Real(0.5) * q);
         return sigma() * Real(-5) * a * a * a / (h * h);
     }
+    /// F(r) with 1/h and sigma * -5 / h^2 taken out of the pair loop: the same function without its two
+    /// divisions per call, equal to F to rounding. Pair loops evaluate it for every candidate, and the
+    /// divisions were the slowest instructions there.
+    struct GradientFactor {
+        Real inv_h, coefficient;
+        [[nodiscard]] constexpr Real operator()(Real r) const {
+            const Real a = std::max(Real(0), Real(1) - Real(0.5) * (r * inv_h));
+            return coefficient * (a * a * a);
+        }
+    };
+    [[nodiscard]] constexpr GradientFactor gradient_factor() const {
+        return {Real(1) / h, sigma() * Real(-5) / (h * h)};
+    }
 };
 
 /// Cubic B-spline (M4) kernel, support 2h. Monaghan & Lattanzio (1985), A&A 149, 135:
@@ -61,6 +74,12 @@ struct CubicSpline {
         const Real outer = sigma() * Real(-0.75) * b * b / (std::max(q, Real(1)) * h * h);
         return q < Real(1) ? inner : outer;
     }
+    /// F itself (same interface as WendlandC2::gradient_factor).
+    struct GradientFactor {
+        const CubicSpline* kernel;
+        [[nodiscard]] constexpr Real operator()(Real r) const { return kernel->F(r); }
+    };
+    [[nodiscard]] constexpr GradientFactor gradient_factor() const { return {this}; }
 };
 
 } // namespace granval::sph

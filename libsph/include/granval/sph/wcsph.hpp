@@ -69,6 +69,7 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
     const Real delta_term = Real(2) * par.density_diffusion * kernel.h * c0;
     const Real hydro = par.eos.reference_density / (c0 * c0);
     const Real gx = gravity[0], gy = gravity[1];
+    const auto gradient = kernel.gradient_factor();
     const Real *fx = fluid.x[0].data(), *fy = fluid.x[1].data();
     const Real *fvx = fluid.v[0].data(), *fvy = fluid.v[1].data();
     const Real *frho = fluid.rho.data(), *fm = fluid.m.data(), *fvol = fq.volume.data();
@@ -88,7 +89,7 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 #pragma omp simd reduction(+ : sum)
             for (std::size_t j = b; j < e; ++j) {
                 const Real dx = xi - sx[j], dy = yi - sy[j];
-                const Real F = kernel.F(std::sqrt(dx * dx + dy * dy));
+                const Real F = gradient(std::sqrt(dx * dx + dy * dy));
                 const Real vr = (vxi - svx[j]) * dx + (vyi - svy[j]) * dy;
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
                 sum += (sm[j] * vr - delta_term * svol[j] * (srho[j] - rhoi - rho_h)) * F;
@@ -101,7 +102,7 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 #pragma omp simd reduction(+ : sum)
             for (std::size_t j = b; j < e; ++j) {
                 const Real dx = xi - sx[j], dy = yi - sy[j];
-                sum += sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * kernel.F(std::sqrt(dx * dx + dy * dy));
+                sum += sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * gradient(std::sqrt(dx * dx + dy * dy));
             }
             drho += sum;
         };
@@ -126,6 +127,7 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
     const Real eta2 = Real(0.01) * h * h;
     const Real two_mu = Real(2) * par.dynamic_viscosity;
     const Real half_alpha_c0_h = Real(0.5) * par.artificial_viscosity * par.eos.sound_speed * h;
+    const auto gradient = kernel.gradient_factor();
     const Real *fx = fluid.x[0].data(), *fy = fluid.x[1].data();
     const Real *fvx = fluid.v[0].data(), *fvy = fluid.v[1].data();
     const Real *fP = fq.p_over_rho2.data(), *finv = fq.inv_rho.data(), *fm = fluid.m.data();
@@ -148,7 +150,7 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
             for (std::size_t j = b; j < e; ++j) {
                 const Real dx = xi - sx[j], dy = yi - sy[j];
                 const Real r2 = dx * dx + dy * dy;
-                const Real F = kernel.F(std::sqrt(r2));
+                const Real F = gradient(std::sqrt(r2));
                 const Real vx = vxi - svx[j], vy = vyi - svy[j];
                 const Real vr = std::min(Real(0), vx * dx + vy * dy);
                 const Real inv_r2 = Real(1) / (r2 + eta2);
