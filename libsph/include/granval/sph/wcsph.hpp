@@ -16,6 +16,10 @@
 #include "granval/sph/tait.hpp"
 #include "granval/sph/wall_boundary.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
 namespace granval::sph {
 
 template <class Real>
@@ -56,60 +60,112 @@ void update_pressure(const TaitEquationOfState<Real>& eos, ParticleSet<Dim, Real
     for (std::size_t i = 0; i < n; ++i) fluid.p[i] = eos.pressure(fluid.rho[i]);
 }
 
+namespace detail {
+// The pair loops sum over 2 reach + 1 candidate ranges per particle (plus the walls'). A `simd reduction`
+// per range ends in a horizontal sum of its lanes through memory, 16 dependent scalar adds in float, and
+// that was a third of the pair loops' time. Instead every range is cut into blocks of kPairLanes
+// candidates whose lanes add into one lane array per particle, summed once at the end; the last block of a
+// range is masked (its lanes past the range read particles of the next range and add exact zeros). The
+// block functions take their arrays as parameters: read through a lambda's by-reference captures, GCC
+// cannot prove them loop-invariant and gathers them lane by lane.
+
+/// Lanes of a 64-byte vector (AVX-512; two AVX2 vectors).
+template <class Real>
+inline constexpr std::size_t kPairLanes = 64 / sizeof(Real);
+
+/// Source arrays of a pair loop: positions, velocities, and three per-particle fields whose meaning the
+/// loop gives (continuity: rho, m, volume; momentum: p / rho^2, 1 / rho, m).
+template <class Real>
+struct PairSource {
+    const Real *x, *y, *vx, *vy, *f0, *f1, *f2;
+};
+
+/// Calls block(lanes, start, lo, e) for blocks of kPairLanes candidates covering [b, e) of a set of n
+/// particles: lane l of a block is candidate start + l, active when it lies in [lo, e). Blocks that would
+/// read past the end of the set start earlier (start < lo); sets smaller than a block go one by one.
+template <class Real, class Block>
+inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& block) {
+    constexpr std::size_t W = kPairLanes<Real>;
+    if (n < W) {
+        for (std::size_t j = b; j < e; ++j) block(std::integral_constant<std::size_t, 1>{}, j, j, j + 1);
+        return;
+    }
+    for (std::size_t lo = b; lo < e; lo += W)
+        block(std::integral_constant<std::size_t, W>{}, std::min(lo, n - W), lo, e);
+}
+} // namespace detail
+
 /// Density rate of every fluid particle (continuity + delta-SPH); writes fluid.drho. The loops run over
 /// whole candidate ranges without branches (the kernel is zero beyond its support and every term vanishes
 /// for j = i), so they vectorise.
 template <int Dim, class Real, class Kernel>
 void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
-                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
-                          const ParticleSet<Dim, Real>& wall, const CellList<Dim, Real>& wall_cells) {
+                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq,
+                          const CellList<Dim, Real>& fluid_cells, const ParticleSet<Dim, Real>& wall,
+                          const CellList<Dim, Real>& wall_cells) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
-    const std::size_t n = fluid.size();
+    constexpr std::size_t W = detail::kPairLanes<Real>;
+    const std::size_t n = fluid.size(), nw = wall.size();
     const Real c0 = par.eos.sound_speed;
     const Real delta_term = Real(2) * par.density_diffusion * kernel.h * c0;
     const Real hydro = par.eos.reference_density / (c0 * c0);
     const Real gx = gravity[0], gy = gravity[1];
     const auto gradient = kernel.gradient_factor();
-    const Real *fx = fluid.x[0].data(), *fy = fluid.x[1].data();
-    const Real *fvx = fluid.v[0].data(), *fvy = fluid.v[1].data();
-    const Real *frho = fluid.rho.data(), *fm = fluid.m.data(), *fvol = fq.volume.data();
-    const Real *wx = wall.x[0].data(), *wy = wall.x[1].data();
-    const Real *wvx = wall.v[0].data(), *wvy = wall.v[1].data(), *wm = wall.m.data();
+    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(),
+                                        fluid.v[1].data(),  fluid.rho.data(),  fluid.m.data(),
+                                        fq.volume.data()};
+    const detail::PairSource<Real> wsrc{wall.x[0].data(), wall.x[1].data(), wall.v[0].data(), wall.v[1].data(),
+                                        nullptr,          wall.m.data(),    nullptr};
+    Real* drho_out = fluid.drho.data();
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
     for (std::size_t i = 0; i < n; ++i) {
-        const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], rhoi = frho[i];
-        Real drho = 0;
+        const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i], rhoi = fsrc.f0[i];
+        alignas(64) Real acc[W] = {};
         const Vec<Dim, Real> pos{{xi, yi}};
-        // The source arrays are parameters, not captures: read through the closure, GCC cannot prove them
-        // loop-invariant and gathers them lane by lane.
-        auto fluid_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
-                             const Real* svy, const Real* srho, const Real* sm, const Real* svol) {
-            Real sum = 0;
-#pragma omp simd reduction(+ : sum)
-            for (std::size_t j = b; j < e; ++j) {
+        // sum_j (m_j v_ij . x_ij - delta_term V_j (rho_j - rho_i - rho^H_ji)) F_ij
+        auto fluid_block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+                               const detail::PairSource<Real> src, Real* sum) {
+            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
+            const Real *const srho = src.f0, *const sm = src.f1, *const svol = src.f2;
+#pragma omp simd
+            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
+                const std::size_t j = start + l;
                 const Real dx = xi - sx[j], dy = yi - sy[j];
                 const Real F = gradient(std::sqrt(dx * dx + dy * dy));
                 const Real vr = (vxi - svx[j]) * dx + (vyi - svy[j]) * dy;
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
-                sum += (sm[j] * vr - delta_term * svol[j] * (srho[j] - rhoi - rho_h)) * F;
+                const Real term = (sm[j] * vr - delta_term * svol[j] * (srho[j] - rhoi - rho_h)) * F;
+                sum[l] += j >= lo && j < e ? term : Real(0);
             }
-            drho += sum;
         };
-        auto wall_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
-                            const Real* svy, const Real* sm) {
-            Real sum = 0;
-#pragma omp simd reduction(+ : sum)
-            for (std::size_t j = b; j < e; ++j) {
+        // walls: sum_j m_j v_ij . x_ij F_ij (no density diffusion from walls)
+        auto wall_block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+                              const detail::PairSource<Real> src, Real* sum) {
+            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
+            const Real* const sm = src.f1;
+#pragma omp simd
+            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
+                const std::size_t j = start + l;
                 const Real dx = xi - sx[j], dy = yi - sy[j];
-                sum += sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * gradient(std::sqrt(dx * dx + dy * dy));
+                const Real term =
+                    sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * gradient(std::sqrt(dx * dx + dy * dy));
+                sum[l] += j >= lo && j < e ? term : Real(0);
             }
-            drho += sum;
         };
-        fluid_cells.for_each_range(pos,
-                                   [&](std::size_t b, std::size_t e) { fluid_sum(b, e, fx, fy, fvx, fvy, frho, fm, fvol); });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { wall_sum(b, e, wx, wy, wvx, wvy, wm); });
-        fluid.drho[i] = drho;
+        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                fluid_block(lanes, start, lo, end, fsrc, acc);
+            });
+        });
+        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                wall_block(lanes, start, lo, end, wsrc, acc);
+            });
+        });
+        Real drho = 0;
+        for (std::size_t l = 0; l < W; ++l) drho += acc[l];
+        drho_out[i] = drho;
     }
 }
 
@@ -118,36 +174,48 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 /// (the same as the arithmetic mean to O((drho/rho)^2) = 1e-4) so that the loop holds no division by it.
 template <int Dim, class Real, class Kernel>
 void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
-                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
-                          const ParticleSet<Dim, Real>& wall, const PairQuotients<Real>& wq,
-                          const WallState<Dim, Real>& wall_state, const CellList<Dim, Real>& wall_cells) {
+                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq,
+                          const CellList<Dim, Real>& fluid_cells, const ParticleSet<Dim, Real>& wall,
+                          const PairQuotients<Real>& wq, const WallState<Dim, Real>& wall_state,
+                          const CellList<Dim, Real>& wall_cells) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
-    const std::size_t n = fluid.size();
+    constexpr std::size_t W = detail::kPairLanes<Real>;
+    const std::size_t n = fluid.size(), nw = wall.size();
     const Real h = kernel.h;
     const Real eta2 = Real(0.01) * h * h;
     const Real two_mu = Real(2) * par.dynamic_viscosity;
     const Real half_alpha_c0_h = Real(0.5) * par.artificial_viscosity * par.eos.sound_speed * h;
     const auto gradient = kernel.gradient_factor();
-    const Real *fx = fluid.x[0].data(), *fy = fluid.x[1].data();
-    const Real *fvx = fluid.v[0].data(), *fvy = fluid.v[1].data();
-    const Real *fP = fq.p_over_rho2.data(), *finv = fq.inv_rho.data(), *fm = fluid.m.data();
-    const Real *wx = wall.x[0].data(), *wy = wall.x[1].data();
-    const Real *gvx = wall_state.ghost_v[0].data(), *gvy = wall_state.ghost_v[1].data();
-    const Real *wP = wq.p_over_rho2.data(), *winv = wq.inv_rho.data(), *wm = wall.m.data();
+    // The viscous terms see the fluid's velocities and the walls' ghost velocities.
+    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(),      fluid.v[0].data(),
+                                        fluid.v[1].data(),  fq.p_over_rho2.data(), fq.inv_rho.data(),
+                                        fluid.m.data()};
+    const detail::PairSource<Real> wsrc{wall.x[0].data(),
+                                        wall.x[1].data(),
+                                        wall_state.ghost_v[0].data(),
+                                        wall_state.ghost_v[1].data(),
+                                        wq.p_over_rho2.data(),
+                                        wq.inv_rho.data(),
+                                        wall.m.data()};
+    Real *ax_out = fluid.a[0].data(), *ay_out = fluid.a[1].data();
+    const Real gx = gravity[0], gy = gravity[1];
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
     for (std::size_t i = 0; i < n; ++i) {
-        const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i];
-        const Real Pi = fP[i], invi = finv[i];
-        Real ax = 0, ay = 0;
+        const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i];
+        const Real Pi = fsrc.f0[i], invi = fsrc.f1[i];
+        alignas(64) Real acc_x[W] = {};
+        alignas(64) Real acc_y[W] = {};
         const Vec<Dim, Real> pos{{xi, yi}};
-        // Sum over the candidates [b, e) of one source set: positions, the velocities the viscous terms see,
-        // P, 1/rho, mass. Local accumulators, so the loop is a plain SIMD reduction.
-        auto pair_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
-                            const Real* svy, const Real* sP, const Real* sinv, const Real* sm) {
-            Real sum_x = 0, sum_y = 0;
-#pragma omp simd reduction(+ : sum_x, sum_y)
-            for (std::size_t j = b; j < e; ++j) {
+        // One block of candidates of one source set: positions, the velocities the viscous terms see,
+        // P, 1/rho, mass.
+        auto block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+                         const detail::PairSource<Real> src, Real* sum_x, Real* sum_y) {
+            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
+            const Real *const sP = src.f0, *const sinv = src.f1, *const sm = src.f2;
+#pragma omp simd
+            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
+                const std::size_t j = start + l;
                 const Real dx = xi - sx[j], dy = yi - sy[j];
                 const Real r2 = dx * dx + dy * dy;
                 const Real F = gradient(std::sqrt(r2));
@@ -157,17 +225,28 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
                 // Pi_ij = -alpha c0 h v.r / ((r^2 + eta^2) rho_ij), rho_ij^-1 = (1/rho_i + 1/rho_j) / 2
                 const Real coef = Pi + sP[j] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[j]);
                 const Real visc = two_mu * invi * sinv[j] * r2 * inv_r2;
-                const Real mF = sm[j] * F;
-                sum_x += mF * (visc * vx - coef * dx);
-                sum_y += mF * (visc * vy - coef * dy);
+                const Real mF = j >= lo && j < e ? sm[j] * F : Real(0);
+                sum_x[l] += mF * (visc * vx - coef * dx);
+                sum_y[l] += mF * (visc * vy - coef * dy);
             }
-            ax += sum_x;
-            ay += sum_y;
         };
-        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { pair_sum(b, e, fx, fy, fvx, fvy, fP, finv, fm); });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { pair_sum(b, e, wx, wy, gvx, gvy, wP, winv, wm); });
-        fluid.a[0][i] = ax + gravity[0];
-        fluid.a[1][i] = ay + gravity[1];
+        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                block(lanes, start, lo, end, fsrc, acc_x, acc_y);
+            });
+        });
+        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                block(lanes, start, lo, end, wsrc, acc_x, acc_y);
+            });
+        });
+        Real ax = 0, ay = 0;
+        for (std::size_t l = 0; l < W; ++l) {
+            ax += acc_x[l];
+            ay += acc_y[l];
+        }
+        ax_out[i] = ax + gx;
+        ay_out[i] = ay + gy;
     }
 }
 
