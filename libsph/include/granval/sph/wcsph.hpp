@@ -87,7 +87,8 @@ template <class Real, class Block>
 inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& block) {
     constexpr std::size_t W = kPairLanes<Real>;
     if (n < W) {
-        for (std::size_t j = b; j < e; ++j) block(std::integral_constant<std::size_t, 1>{}, j, j, j + 1);
+        for (std::size_t j = b; j < e; ++j)
+            block(std::integral_constant<std::size_t, 1>{}, j, j, j + 1);
         return;
     }
     for (std::size_t lo = b; lo < e; lo += W)
@@ -99,10 +100,10 @@ inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& 
 /// whole candidate ranges without branches (the kernel is zero beyond its support and every term vanishes
 /// for j = i), so they vectorise.
 template <int Dim, class Real, class Kernel>
-void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
-                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq,
-                          const CellList<Dim, Real>& fluid_cells, const ParticleSet<Dim, Real>& wall,
-                          const CellList<Dim, Real>& wall_cells) {
+void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par,
+                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
+                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
+                          const ParticleSet<Dim, Real>& wall, const CellList<Dim, Real>& wall_cells) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
     constexpr std::size_t W = detail::kPairLanes<Real>;
     const std::size_t n = fluid.size(), nw = wall.size();
@@ -112,10 +113,11 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
     const Real gx = gravity[0], gy = gravity[1];
     const auto gradient = kernel.gradient_factor();
     const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(),
-                                        fluid.v[1].data(),  fluid.rho.data(),  fluid.m.data(),
+                                        fluid.v[1].data(), fluid.rho.data(),  fluid.m.data(),
                                         fq.volume.data()};
-    const detail::PairSource<Real> wsrc{wall.x[0].data(), wall.x[1].data(), wall.v[0].data(), wall.v[1].data(),
-                                        nullptr,          wall.m.data(),    nullptr};
+    const detail::PairSource<Real> wsrc{wall.x[0].data(), wall.x[1].data(), wall.v[0].data(),
+                                        wall.v[1].data(), nullptr,          wall.m.data(),
+                                        nullptr};
     Real* drho_out = fluid.drho.data();
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
@@ -148,23 +150,26 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
             for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
                 const std::size_t j = start + l;
                 const Real dx = xi - sx[j], dy = yi - sy[j];
-                const Real term =
-                    sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) * gradient(std::sqrt(dx * dx + dy * dy));
+                const Real term = sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) *
+                                  gradient(std::sqrt(dx * dx + dy * dy));
                 sum[l] += j >= lo && j < e ? term : Real(0);
             }
         };
         fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                fluid_block(lanes, start, lo, end, fsrc, acc);
-            });
+            detail::for_each_block<Real>(b, e, n,
+                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                                             fluid_block(lanes, start, lo, end, fsrc, acc);
+                                         });
         });
         wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                wall_block(lanes, start, lo, end, wsrc, acc);
-            });
+            detail::for_each_block<Real>(b, e, nw,
+                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                                             wall_block(lanes, start, lo, end, wsrc, acc);
+                                         });
         });
         Real drho = 0;
-        for (std::size_t l = 0; l < W; ++l) drho += acc[l];
+        for (std::size_t l = 0; l < W; ++l)
+            drho += acc[l];
         drho_out[i] = drho;
     }
 }
@@ -173,11 +178,11 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 /// compute_density_rate; the mean density of the artificial viscosity is taken as 2 / (1/rho_i + 1/rho_j)
 /// (the same as the arithmetic mean to O((drho/rho)^2) = 1e-4) so that the loop holds no division by it.
 template <int Dim, class Real, class Kernel>
-void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
-                          ParticleSet<Dim, Real>& fluid, const PairQuotients<Real>& fq,
-                          const CellList<Dim, Real>& fluid_cells, const ParticleSet<Dim, Real>& wall,
-                          const PairQuotients<Real>& wq, const WallState<Dim, Real>& wall_state,
-                          const CellList<Dim, Real>& wall_cells) {
+void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par,
+                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
+                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
+                          const ParticleSet<Dim, Real>& wall, const PairQuotients<Real>& wq,
+                          const WallState<Dim, Real>& wall_state, const CellList<Dim, Real>& wall_cells) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
     constexpr std::size_t W = detail::kPairLanes<Real>;
     const std::size_t n = fluid.size(), nw = wall.size();
@@ -187,8 +192,8 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
     const Real half_alpha_c0_h = Real(0.5) * par.artificial_viscosity * par.eos.sound_speed * h;
     const auto gradient = kernel.gradient_factor();
     // The viscous terms see the fluid's velocities and the walls' ghost velocities.
-    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(),      fluid.v[0].data(),
-                                        fluid.v[1].data(),  fq.p_over_rho2.data(), fq.inv_rho.data(),
+    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(),     fluid.v[0].data(),
+                                        fluid.v[1].data(), fq.p_over_rho2.data(), fq.inv_rho.data(),
                                         fluid.m.data()};
     const detail::PairSource<Real> wsrc{wall.x[0].data(),
                                         wall.x[1].data(),
@@ -231,14 +236,16 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
             }
         };
         fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                block(lanes, start, lo, end, fsrc, acc_x, acc_y);
-            });
+            detail::for_each_block<Real>(b, e, n,
+                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                                             block(lanes, start, lo, end, fsrc, acc_x, acc_y);
+                                         });
         });
         wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                block(lanes, start, lo, end, wsrc, acc_x, acc_y);
-            });
+            detail::for_each_block<Real>(b, e, nw,
+                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                                             block(lanes, start, lo, end, wsrc, acc_x, acc_y);
+                                         });
         });
         Real ax = 0, ay = 0;
         for (std::size_t l = 0; l < W; ++l) {
