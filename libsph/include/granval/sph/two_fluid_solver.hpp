@@ -52,6 +52,7 @@
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/tait.hpp"
+#include "granval/sph/wcsph.hpp"
 #include "granval/sph/time_step.hpp"
 
 #include <algorithm>
@@ -78,6 +79,8 @@ public:
     explicit TwoFluidSolver(const CaseSpec& c)
         : case_(c), soil_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
           eos_{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed), static_cast<Real>(c.eos_gamma)},
+          wcsph_{eos_, static_cast<Real>(c.dynamic_viscosity), static_cast<Real>(c.artificial_viscosity),
+                 static_cast<Real>(c.density_diffusion)},
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           drag_(DarcyDrag<Real>::from(static_cast<Real>(c.pore.hydraulic_conductivity))),
           grain_density_(static_cast<Real>(c.soil.density)), viscosity_(static_cast<Real>(c.dynamic_viscosity)),
@@ -524,8 +527,9 @@ private:
         }
     }
 
-    /// WCSPH momentum on intrinsic fields (header comment): pressure, Monaghan artificial viscosity, Morris
-    /// laminar viscosity, gravity. Drag is applied separately (exchange_drag).
+    /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P = p/rho~^2,
+    /// 1/rho~, m~ = rho~ V: pressure, Monaghan artificial viscosity, Morris laminar viscosity, gravity. Drag is
+    /// applied separately (exchange_drag).
     void water_acceleration() {
         const std::size_t n = water_.size(), nw = wall_.size();
         P_.resize(n);
@@ -544,45 +548,12 @@ private:
             wP_[w] = wall_.p[w] * winv_[w] * winv_[w];
             wmt_[w] = wall_rho_t_[w] * volume0_;
         }
-        const Real h = kernel_.h, eta2 = Real(0.01) * h * h;
-        const Real two_mu = Real(2) * viscosity_;
-        const Real half_alpha_c0_h = Real(0.5) * static_cast<Real>(case_.artificial_viscosity) * eos_.sound_speed * h;
-        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(), *fvy = water_.v[1].data();
-#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) {
-            const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], Pi = P_[i], invi = inv_[i];
-            Real ax = 0, ay = 0;
-            auto pair_sum = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
-                                const Real* svy, const Real* sP, const Real* sinv, const Real* sm) {
-                Real sum_x = 0, sum_y = 0;
-#pragma omp simd reduction(+ : sum_x, sum_y)
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xi - sx[j], dy = yi - sy[j];
-                    const Real r2 = dx * dx + dy * dy;
-                    const Real F = kernel_.F(std::sqrt(r2));
-                    const Real vx = vxi - svx[j], vy = vyi - svy[j];
-                    const Real vr = std::min(Real(0), vx * dx + vy * dy);
-                    const Real inv_r2 = Real(1) / (r2 + eta2);
-                    const Real coef = Pi + sP[j] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[j]);
-                    const Real visc = two_mu * invi * sinv[j] * r2 * inv_r2;
-                    const Real mF = sm[j] * F;
-                    sum_x += mF * (visc * vx - coef * dx);
-                    sum_y += mF * (visc * vy - coef * dy);
-                }
-                ax += sum_x;
-                ay += sum_y;
-            };
-            const Vec<Dim, Real> pos{{xi, yi}};
-            water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                pair_sum(b, e, fx, fy, fvx, fvy, P_.data(), inv_.data(), mt_.data());
-            });
-            wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                pair_sum(b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(), wP_.data(),
-                         winv_.data(), wmt_.data());
-            });
-            water_.a[0][i] = ax + gravity_[0];
-            water_.a[1][i] = ay + gravity_[1];
-        }
+        const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(), water_.v[1].data(),
+                                            P_.data(),          inv_.data(),        mt_.data()};
+        const detail::PairSource<Real> wsrc{wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(),
+                                            wP_.data(),        winv_.data(),      wmt_.data()};
+        momentum_rate(kernel_, wcsph_, gravity_, fsrc, n, water_cells_, wsrc, nw, wall_cells_, water_.a[0].data(),
+                      water_.a[1].data());
     }
 
     /// The momentum soil particle k receives from water particle j over dt (header comment); computed by the
@@ -649,6 +620,7 @@ private:
     SoilSolver<Dim, Real, Kernel> soil_;
     Kernel kernel_;
     TaitEquationOfState<Real> eos_;
+    WcsphParameters<Real> wcsph_;
     Vec<Dim, Real> gravity_;
     DarcyDrag<Real> drag_;
     Real grain_density_, viscosity_;

@@ -174,35 +174,21 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
     }
 }
 
-/// Acceleration of every fluid particle (pressure, viscosity, gravity); writes fluid.a. Branch-free like
-/// compute_density_rate; the mean density of the artificial viscosity is taken as 2 / (1/rho_i + 1/rho_j)
-/// (the same as the arithmetic mean to O((drho/rho)^2) = 1e-4) so that the loop holds no division by it.
+/// The pair loop of compute_acceleration on arrays: sources {x, y, vx, vy, P = p/rho^2, 1/rho, m} of the n
+/// fluid particles and the nw walls, accelerations written to ax_out, ay_out. The two-fluid solver runs it on
+/// the pore water's intrinsic fields (two_fluid_solver.hpp).
 template <int Dim, class Real, class Kernel>
-void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par,
-                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
-                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
-                          const ParticleSet<Dim, Real>& wall, const PairQuotients<Real>& wq,
-                          const WallState<Dim, Real>& wall_state, const CellList<Dim, Real>& wall_cells) {
+void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
+                   const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
+                   const detail::PairSource<Real>& wsrc, std::size_t nw, const CellList<Dim, Real>& wall_cells,
+                   Real* ax_out, Real* ay_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
     constexpr std::size_t W = detail::kPairLanes<Real>;
-    const std::size_t n = fluid.size(), nw = wall.size();
     const Real h = kernel.h;
     const Real eta2 = Real(0.01) * h * h;
     const Real two_mu = Real(2) * par.dynamic_viscosity;
     const Real half_alpha_c0_h = Real(0.5) * par.artificial_viscosity * par.eos.sound_speed * h;
     const auto gradient = kernel.gradient_factor();
-    // The viscous terms see the fluid's velocities and the walls' ghost velocities.
-    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(),     fluid.v[0].data(),
-                                        fluid.v[1].data(), fq.p_over_rho2.data(), fq.inv_rho.data(),
-                                        fluid.m.data()};
-    const detail::PairSource<Real> wsrc{wall.x[0].data(),
-                                        wall.x[1].data(),
-                                        wall_state.ghost_v[0].data(),
-                                        wall_state.ghost_v[1].data(),
-                                        wq.p_over_rho2.data(),
-                                        wq.inv_rho.data(),
-                                        wall.m.data()};
-    Real *ax_out = fluid.a[0].data(), *ay_out = fluid.a[1].data();
     const Real gx = gravity[0], gy = gravity[1];
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
@@ -255,6 +241,30 @@ void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par
         ax_out[i] = ax + gx;
         ay_out[i] = ay + gy;
     }
+}
+
+/// Acceleration of every fluid particle (pressure, viscosity, gravity); writes fluid.a. Branch-free like
+/// compute_density_rate; the mean density of the artificial viscosity is taken as 2 / (1/rho_i + 1/rho_j)
+/// (the same as the arithmetic mean to O((drho/rho)^2) = 1e-4) so that the loop holds no division by it.
+template <int Dim, class Real, class Kernel>
+void compute_acceleration(const Kernel& kernel, const WcsphParameters<Real>& par,
+                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
+                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
+                          const ParticleSet<Dim, Real>& wall, const PairQuotients<Real>& wq,
+                          const WallState<Dim, Real>& wall_state, const CellList<Dim, Real>& wall_cells) {
+    // The viscous terms see the fluid's velocities and the walls' ghost velocities.
+    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(),     fluid.v[0].data(),
+                                        fluid.v[1].data(), fq.p_over_rho2.data(), fq.inv_rho.data(),
+                                        fluid.m.data()};
+    const detail::PairSource<Real> wsrc{wall.x[0].data(),
+                                        wall.x[1].data(),
+                                        wall_state.ghost_v[0].data(),
+                                        wall_state.ghost_v[1].data(),
+                                        wq.p_over_rho2.data(),
+                                        wq.inv_rho.data(),
+                                        wall.m.data()};
+    momentum_rate(kernel, par, gravity, fsrc, fluid.size(), fluid_cells, wsrc, wall.size(), wall_cells, fluid.a[0].data(),
+                  fluid.a[1].data());
 }
 
 } // namespace granval::sph
