@@ -7,10 +7,9 @@
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/two_fluid_solver.hpp"
 
-#include <omp.h>
-
 #include <chrono>
 #include <cstdio>
+#include <omp.h>
 #include <string>
 #include <vector>
 
@@ -21,18 +20,21 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
     granval::sph::TwoFluidSolver<2, Real, Kernel> solver(spec);
     solver.initialise();
     solver.release();
-    for (int i = 0; i < 20; ++i) solver.step(Real(1)); // warm-up, and past the release transient's first steps
+    for (int i = 0; i < 20; ++i)
+        solver.step(Real(1)); // warm-up, and past the release transient's first steps
     const double t_start = solver.time();
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) solver.step(Real(1));
+    for (int i = 0; i < steps; ++i)
+        solver.step(Real(1));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double simulated = solver.time() - t_start;
     const double n = static_cast<double>(solver.soil().size() + solver.water().size());
-    std::printf("%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
-                "%.3e particle-steps/s, mean dt %.3e s, %.0f s of wall time per simulated second\n",
-                spec.name.c_str(), spec.precision.c_str(), spec.dx, solver.soil().size(), solver.water().size(), solver.wall().size(),
-                solver.water_wall().size(), omp_get_max_threads(), steps, wall, n * steps / wall, simulated / steps,
-                wall / simulated);
+    std::printf(
+        "%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
+        "%.3e particle-steps/s, mean dt %.3e s, %.0f s of wall time per simulated second\n",
+        spec.name.c_str(), spec.precision.c_str(), spec.dx, solver.soil().size(), solver.water().size(),
+        solver.wall().size(), solver.water_wall().size(), omp_get_max_threads(), steps, wall,
+        n * steps / wall, simulated / steps, wall / simulated);
 }
 
 } // namespace
@@ -43,18 +45,23 @@ int main(int argc, char** argv) {
         return 2;
     }
     std::vector<std::string> sets{"sph.dx=" + std::string(argv[2])};
-    for (int i = 5; i < argc; ++i) sets.emplace_back(argv[i]);
+    for (int i = 5; i < argc; ++i)
+        sets.emplace_back(argv[i]);
     const granval::config::Config cfg = granval::config::load(granval::sph::case_schema(), argv[1], sets);
     const granval::sph::CaseSpec spec = granval::sph::resolve_case(cfg);
     omp_set_num_threads(std::stoi(argv[3]));
     const int steps = std::stoi(argv[4]);
     using namespace granval::sph;
     if (spec.precision == "float") {
-        if (spec.kernel == "cubic_spline") run<float, CubicSpline<2, float>>(spec, steps);
-        else run<float, WendlandC2<2, float>>(spec, steps);
+        if (spec.kernel == "cubic_spline")
+            run<float, CubicSpline<2, float>>(spec, steps);
+        else
+            run<float, WendlandC2<2, float>>(spec, steps);
     } else {
-        if (spec.kernel == "cubic_spline") run<double, CubicSpline<2, double>>(spec, steps);
-        else run<double, WendlandC2<2, double>>(spec, steps);
+        if (spec.kernel == "cubic_spline")
+            run<double, CubicSpline<2, double>>(spec, steps);
+        else
+            run<double, WendlandC2<2, double>>(spec, steps);
     }
     return 0;
 }

@@ -4,9 +4,8 @@
 // dense one, which dilates), the direction in which the water fraction moves, and the run's outputs.
 #include "cli_helpers.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <numeric>
 
 using namespace granval::test;
@@ -14,8 +13,8 @@ namespace fs = std::filesystem;
 
 namespace {
 struct PorePressureRun {
-    double mean_excess = 0;       ///< Pa, time average over the outputs after t = 0 of the column mean
-    double fluid_fraction_0 = 0;  ///< -, mean phi_l inside the column at t = 0
+    double mean_excess = 0;      ///< Pa, time average over the outputs after t = 0 of the column mean
+    double fluid_fraction_0 = 0; ///< -, mean phi_l inside the column at t = 0
     double fluid_fraction_end = 0;
     std::map<std::string, std::vector<double>> diagnostics;
 };
@@ -24,9 +23,10 @@ PorePressureRun run_case(const std::string& name) {
     // dx = 5 mm (12 x 16 soil, 48 x 20 water particles), E = 15 MPa (a tenth of Table I: 3.2x longer elastic
     // time steps, docs/validation.md), one thread: about 30 s each on a quiet core.
     const fs::path out = fresh_dir("two_fluid_" + name);
-    const Result r = run("simulate " + source("data/cases/" + name + ".toml") + " --out " + out.string() +
-                         " --dx 0.005 --end-time 0.3 --quiet --set output.particles=false --set output.interval=0.01"
-                         " --set soil.youngs_modulus=15e6 --set sph.threads=1");
+    const Result r =
+        run("simulate " + source("data/cases/" + name + ".toml") + " --out " + out.string() +
+            " --dx 0.005 --end-time 0.3 --quiet --set output.particles=false --set output.interval=0.01"
+            " --set soil.youngs_modulus=15e6 --set sph.threads=1");
     EXPECT_EQ(r.code, 0) << r.output;
     PorePressureRun p;
     p.diagnostics = read_csv(out / "diagnostics.csv");
@@ -52,9 +52,10 @@ PorePressureRun run_case(const std::string& name) {
 TEST(TwoFluidCollapse, LooseCompactsWithPositiveAndDenseDilatesWithNegativeExcessPorePressure) {
     const PorePressureRun loose = run_case("water_loose");
     const PorePressureRun dense = run_case("water_dense");
-    std::cout << "0-0.3 s mean excess pore pressure in the column: loose " << loose.mean_excess << " Pa, dense "
-              << dense.mean_excess << " Pa; phi_l loose " << loose.fluid_fraction_0 << " -> " << loose.fluid_fraction_end
-              << ", dense " << dense.fluid_fraction_0 << " -> " << dense.fluid_fraction_end << "\n";
+    std::cout << "0-0.3 s mean excess pore pressure in the column: loose " << loose.mean_excess
+              << " Pa, dense " << dense.mean_excess << " Pa; phi_l loose " << loose.fluid_fraction_0 << " -> "
+              << loose.fluid_fraction_end << ", dense " << dense.fluid_fraction_0 << " -> "
+              << dense.fluid_fraction_end << "\n";
     RecordProperty("loose_mean_excess", std::to_string(loose.mean_excess));
     RecordProperty("dense_mean_excess", std::to_string(dense.mean_excess));
     EXPECT_GT(loose.mean_excess, 0.0) << "Pa: the loose packing compacts and expels its water";
@@ -62,13 +63,15 @@ TEST(TwoFluidCollapse, LooseCompactsWithPositiveAndDenseDilatesWithNegativeExces
     EXPECT_LT(loose.fluid_fraction_end, loose.fluid_fraction_0) << "phi_l falls towards 1 - phi_eq = 0.42";
     EXPECT_GT(dense.fluid_fraction_end, dense.fluid_fraction_0) << "phi_l rises towards 1 - phi_eq = 0.42";
     // The dense column is held by its negative pore pressure: it moves far less than the loose one.
-    const double loose_front = loose.diagnostics.at("front_x").back(), dense_front = dense.diagnostics.at("front_x").back();
+    const double loose_front = loose.diagnostics.at("front_x").back(),
+                 dense_front = dense.diagnostics.at("front_x").back();
     EXPECT_GT(loose_front - 0.06, 2.0 * (dense_front - 0.06)) << "m of runout after 0.3 s";
 }
 
 TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
     const fs::path out = fresh_dir("two_fluid_bad");
-    const std::string c = "simulate " + source("data/cases/water_loose.toml") + " --out " + out.string() + " --quiet ";
+    const std::string c =
+        "simulate " + source("data/cases/water_loose.toml") + " --out " + out.string() + " --quiet ";
     for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
              {"--set water.level=0.05", "water.level"},
              {"--set fluid.hydraulic_conductivity=-1e-4", "fluid.hydraulic_conductivity"},
@@ -82,10 +85,12 @@ TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
 }
 
 TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
-    // Covers the soil's checkpoint too (SoilSolver::save/restore: stress, plastic strain, solid fraction, gate).
-    const std::string args = "simulate " + source("data/cases/water_loose.toml") +
-                             " --dx 0.005 --end-time 0.08 --quiet --set output.particles=false --set output.interval=0.01"
-                             " --set soil.youngs_modulus=15e6 --set sph.threads=1";
+    // Covers the soil's checkpoint too (SoilSolver::save/restore: stress, plastic strain, solid fraction,
+    // gate).
+    const std::string args =
+        "simulate " + source("data/cases/water_loose.toml") +
+        " --dx 0.005 --end-time 0.08 --quiet --set output.particles=false --set output.interval=0.01"
+        " --set soil.youngs_modulus=15e6 --set sph.threads=1";
     const fs::path whole = fresh_dir("two_fluid_whole"), cut = fresh_dir("two_fluid_cut");
     ASSERT_EQ(run(args + " --out " + whole.string()).code, 0);
     const int code = run_and_interrupt(args + " --out " + cut.string(), cut / "case.resolved.toml", 2.0);
@@ -100,7 +105,9 @@ TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
     ASSERT_EQ(a.at("t").size(), b.at("t").size());
     for (std::size_t i = 0; i < a.at("t").size(); ++i) {
         EXPECT_NEAR(a.at("front_x")[i], b.at("front_x")[i], 1e-9) << i;
-        EXPECT_NEAR(a.at("kinetic_energy")[i], b.at("kinetic_energy")[i], 1e-6 * a.at("kinetic_energy")[i] + 1e-15) << i;
+        EXPECT_NEAR(a.at("kinetic_energy")[i], b.at("kinetic_energy")[i],
+                    1e-6 * a.at("kinetic_energy")[i] + 1e-15)
+            << i;
         EXPECT_NEAR(a.at("excess_pore_pressure_mean")[i], b.at("excess_pore_pressure_mean")[i], 1e-3) << i;
     }
 }

@@ -6,16 +6,16 @@
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/two_fluid_solver.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace granval;
 using namespace granval::sph;
 
 namespace {
 const std::string kSubmerged =
-    "[tank]\nlength = 0.12\nheight = 0.1\n[water]\nlevel = 0.06\n[soil]\ncolumn_length = 0.032\ncolumn_height = 0.04\n"
+    "[tank]\nlength = 0.12\nheight = 0.1\n[water]\nlevel = 0.06\n[soil]\ncolumn_length = "
+    "0.032\ncolumn_height = 0.04\n"
     "initial_solid_fraction = 0.6\nyoungs_modulus = 15e6\n[gate]\nremoval = \"kept\"\n"
     "[sph]\ndx = 0.004\nkernel = \"cubic_spline\"\nsmoothing_ratio = 1.2\nwall_layers = 3\ncfl = 0.2\n"
     "artificial_viscosity = 0.1\n[time]\nend = 1.0\n";
@@ -50,7 +50,8 @@ TEST(LinearFit, ReproducesALinearFieldExactly) {
     EXPECT_NEAR(r.gradient[0], bx, 1e-9);
     EXPECT_NEAR(r.gradient[1], by, 1e-9);
     LinearFit2<double> line; // collinear samples do not determine a gradient
-    for (int i = 0; i < 5; ++i) line.add(1.0, 0.001 * i, 0.0, 1.0);
+    for (int i = 0; i < 5; ++i)
+        line.add(1.0, 0.001 * i, 0.0, 1.0);
     EXPECT_FALSE(line.solve().ok);
 }
 
@@ -58,14 +59,16 @@ TEST(TwoFluidSolver, ColumnInHydrostaticWaterFeelsExactlyItsBuoyantWeight) {
     Solver solver(submerged_case());
     solver.initialise();
     const double rho_l = 1000.0, g = 9.81, level = 0.06;
-    // The exact hydrostatic field on every water particle; the walls extrapolate it (Adami), the soil fits it.
+    // The exact hydrostatic field on every water particle; the walls extrapolate it (Adami), the soil fits
+    // it.
     solver.impose_pressure([&](double, double y) { return rho_l * g * (level - y); });
     const auto& gp = solver.soil_pore_pressure_gradient();
     const auto& p = solver.soil_pore_pressure();
     const auto& s = solver.soil();
     ASSERT_GT(s.size(), 50u);
     // Exact up to the walls' extrapolation, which weighs g.r with each water particle's intrinsic density,
-    // rho0 (1 + p / (rho0 c0^2)) = rho0 (1 + 4e-5) at the floor here, instead of the 1000 of the imposed field.
+    // rho0 (1 + p / (rho0 c0^2)) = rho0 (1 + 4e-5) at the floor here, instead of the 1000 of the imposed
+    // field.
     const double tol = 1e-4 * rho_l * g;
     for (std::size_t k = 0; k < s.size(); ++k) {
         // -grad p / rho~_s = +(rho~_l / rho~_s) g: every particle, in the corner, at the walls, at the top.
@@ -98,11 +101,14 @@ TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
     solver.initialise();
     auto& s = solver.soil();
     auto& w = solver.water();
-    for (std::size_t k = 0; k < s.size(); ++k) s.v[0][k] = 0.1;
+    for (std::size_t k = 0; k < s.size(); ++k)
+        s.v[0][k] = 0.1;
     auto momentum = [&] {
         double px = 0.0;
-        for (std::size_t k = 0; k < s.size(); ++k) px += s.m[k] * s.v[0][k];
-        for (std::size_t i = 0; i < w.size(); ++i) px += w.m[i] * w.v[0][i];
+        for (std::size_t k = 0; k < s.size(); ++k)
+            px += s.m[k] * s.v[0][k];
+        for (std::size_t i = 0; i < w.size(); ++i)
+            px += w.m[i] * w.v[0][i];
         return px;
     };
     const double p0 = momentum();
@@ -131,14 +137,17 @@ TEST(TwoFluidSolver, ColumnBehindClosedGateStaysAtRestInWater) {
     Solver solver(submerged_case());
     solver.initialise();
     solver.release(); // removal = "kept": the gate stays
-    while (solver.time() < 0.05) solver.step(0.05 - solver.time());
+    while (solver.time() < 0.05)
+        solver.step(0.05 - solver.time());
     double vmax = 0.0;
     const auto& s = solver.soil();
-    for (std::size_t k = 0; k < s.size(); ++k) vmax = std::max(vmax, std::hypot(s.v[0][k], s.v[1][k]));
+    for (std::size_t k = 0; k < s.size(); ++k)
+        vmax = std::max(vmax, std::hypot(s.v[0][k], s.v[1][k]));
     EXPECT_LT(vmax, 1e-3) << "m/s";
     const PorePressureSummary pp = solver.pore_pressure_summary();
     EXPECT_GT(pp.particles, 10u);
-    EXPECT_LT(std::abs(pp.excess_mean), 0.05 * 1000.0 * 9.81 * 0.04) << "Pa, against the hydrostatic 392 Pa at the base";
+    EXPECT_LT(std::abs(pp.excess_mean), 0.05 * 1000.0 * 9.81 * 0.04)
+        << "Pa, against the hydrostatic 392 Pa at the base";
 }
 
 TEST(TwoFluidCase, SubmergedKeysAndErrors) {
@@ -146,13 +155,17 @@ TEST(TwoFluidCase, SubmergedKeysAndErrors) {
     EXPECT_TRUE(c.submerged());
     EXPECT_DOUBLE_EQ(c.pore.hydraulic_conductivity, 5e-4);
     EXPECT_GE(c.sound_speed, 20.0) << "at least the soil's P-wave speed";
-    const CaseSpec kc = submerged_case({"fluid.hydraulic_conductivity=0", "soil.initial_solid_fraction=0.55"});
+    const CaseSpec kc =
+        submerged_case({"fluid.hydraulic_conductivity=0", "soil.initial_solid_fraction=0.55"});
     EXPECT_TRUE(kc.pore.kozeny_carman);
     EXPECT_NEAR(kc.pore.hydraulic_conductivity, 1.77e-3, 0.01e-3) << "Eq. (15) with Table I values";
     EXPECT_NE(error_of({"water.level=0.03"}).find("water.level"), std::string::npos);
-    EXPECT_NE(error_of({"fluid.hydraulic_conductivity=-1"}).find("fluid.hydraulic_conductivity"), std::string::npos);
-    EXPECT_NE(error_of({"soil.initial_solid_fraction=1.2"}).find("soil.initial_solid_fraction"), std::string::npos);
-    EXPECT_NE(error_of({"soil.equilibrium_solid_fraction=0"}).find("soil.equilibrium_solid_fraction"), std::string::npos);
+    EXPECT_NE(error_of({"fluid.hydraulic_conductivity=-1"}).find("fluid.hydraulic_conductivity"),
+              std::string::npos);
+    EXPECT_NE(error_of({"soil.initial_solid_fraction=1.2"}).find("soil.initial_solid_fraction"),
+              std::string::npos);
+    EXPECT_NE(error_of({"soil.equilibrium_solid_fraction=0"}).find("soil.equilibrium_solid_fraction"),
+              std::string::npos);
     EXPECT_NE(error_of({"water.column_length=0.05", "water.column_height=0.08"}).find("water.column_length"),
               std::string::npos);
 }

@@ -15,15 +15,17 @@
 // column alike; inside, water and soil particles overlap one to one as in the authors' code). The solid
 // fraction seen by water particle i is the SPH interpolation of the soil's solid fraction,
 //     phi_s(x_i) = (sum_k V_k phi_k W_ik + sum_w V_w phi_w W_iw) / (sum_j V_j W_ij + sum_w V_w W_iw),
-//     phi_l,i = 1 - phi_s(x_i)   (k soil, j water, w tank walls; the denominator, the kernel sum of the mixture
-//     volumes that water and walls tile, makes the interior exact for any kernel)
-// with phi_k the soil's dilatancy state (constant, or Eq. 8 with critical-state dilatancy), V_k = m_k/rho_k,
-// and the tank-wall particles carrying the Shepard average of the soil's phi next to them (so the floor does
-// not truncate the sum). It falls smoothly to 0 over one support at the column's surface, the same field
-// for the initial water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the initial state is
-// exactly hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and the Tait equation
-// acts on it: compaction of a loose column (phi_s rising by Eq. 8) raises rho~ and the pore pressure, dilation
-// of a dense one lowers them (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
+//     phi_l,i = 1 - phi_s(x_i)   (k soil, j water, w tank walls; the denominator, the kernel sum of the
+//     mixture volumes that water and walls tile, makes the interior exact for any kernel)
+// with V_k = m_k/rho_k and phi_k the soil particle's packing rho_k / rho~_s (fluid.volume_fraction =
+// kinematic, the default: the grains' real volume, so both phases conserve volume and dilatancy acts through
+// the flow rule) or its dilatancy state of Eq. (8) (dilatancy_state, the authors' code), and the tank-wall
+// particles carrying the Shepard average of the soil's phi next to them (so the floor does not truncate the
+// sum). It falls smoothly to 0 over one support at the column's surface, the same field for the initial
+// water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the initial state is exactly
+// hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and the Tait equation acts on
+// it: compaction of a loose column raises rho~ and the pore pressure, dilation of a dense one lowers them
+// (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
 //
 // Water (acts on: water; from: water, tank walls):
 //   continuity  drho_i/dt = rho_i sum_j V_j (v_i - v_j).grad W_ij                (V_j = m_j / rho_j)
@@ -31,7 +33,8 @@
 //               intrinsic density, smooth across the column's surface, Fourtakas et al. 2019 correction)
 //   momentum    dv_i/dt = -sum_j m~_j (p_i/rho~_i^2 + p_j/rho~_j^2 + Pi_ij) grad W_ij + viscous + g
 //               with m~_j = rho~_j V_j: the WCSPH operator on intrinsic fields, = -grad p / rho~_i, which is
-//               -phi_l grad p / rho_l: the fluid's pressure force plus the reaction +phi_s grad p of Eq. (13).
+//               -phi_l grad p / rho_l: the fluid's pressure force plus the reaction +phi_s grad p of Eq.
+//               (13).
 //   walls       Adami et al. 2012 on intrinsic densities (p_w from sum p W + g . sum rho~ r W), V_w = dx^2.
 // Soil: SoilSolver with the effective stress initialised from the buoyant weight, and the buoyancy
 //   -grad p / rho~_s (models/buoyancy.hpp: exact for linear pressure fields) as its external acceleration.
@@ -52,8 +55,8 @@
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/tait.hpp"
-#include "granval/sph/wcsph.hpp"
 #include "granval/sph/time_step.hpp"
+#include "granval/sph/wcsph.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -78,13 +81,15 @@ public:
 
     explicit TwoFluidSolver(const CaseSpec& c)
         : case_(c), soil_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
-          eos_{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed), static_cast<Real>(c.eos_gamma)},
+          eos_{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed),
+               static_cast<Real>(c.eos_gamma)},
           wcsph_{eos_, static_cast<Real>(c.dynamic_viscosity), static_cast<Real>(c.artificial_viscosity),
                  static_cast<Real>(c.density_diffusion)},
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           drag_(DarcyDrag<Real>::from(static_cast<Real>(c.pore.hydraulic_conductivity))),
-          grain_density_(static_cast<Real>(c.soil.density)), viscosity_(static_cast<Real>(c.dynamic_viscosity)),
-          no_slip_(c.wall_condition != "free_slip"), kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
+          grain_density_(static_cast<Real>(c.soil.density)),
+          viscosity_(static_cast<Real>(c.dynamic_viscosity)), no_slip_(c.wall_condition != "free_slip"),
+          kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
         criteria_.cfl = static_cast<Real>(c.cfl);
         volume0_ = static_cast<Real>(c.dx * c.dx);
         grid_ = tank_grid<Dim, Real>(c, kernel_.support());
@@ -117,7 +122,8 @@ public:
         update_forces();
     }
 
-    /// Damped settling of both phases from t = -duration to t = 0 (as WaterSolver::relax), then zero velocity.
+    /// Damped settling of both phases from t = -duration to t = 0 (as WaterSolver::relax), then zero
+    /// velocity.
     void relax(double duration) {
         if (!(duration > 0.0)) return;
         time_ = -duration;
@@ -127,11 +133,14 @@ public:
             const Real damp = static_cast<Real>(std::exp(-static_cast<double>(dt) / tau));
             for (Set* s : {&soil_.soil(), &water_})
                 for (int d = 0; d < Dim; ++d)
-                    for (Real& v : s->v[d]) v *= damp;
+                    for (Real& v : s->v[d])
+                        v *= damp;
         }
         for (Set* s : {&soil_.soil(), &water_})
-            for (int d = 0; d < Dim; ++d) std::fill(s->v[d].begin(), s->v[d].end(), Real(0));
-        for (Real& e : soil_.state().plastic_strain) e = 0;
+            for (int d = 0; d < Dim; ++d)
+                std::fill(s->v[d].begin(), s->v[d].end(), Real(0));
+        for (Real& e : soil_.state().plastic_strain)
+            e = 0;
         std::fill(soil_.state().solid_fraction.begin(), soil_.state().solid_fraction.end(),
                   static_cast<Real>(case_.soil.solid_fraction));
         time_ = 0.0;
@@ -146,7 +155,7 @@ public:
         water_cells_.build(grid_, water_);
         soil_.update_state(dt);
         time_ += static_cast<double>(dt); // the state below is that of t + dt
-        mixture_fractions(); // at the drifted positions, with the soil's new solid fractions
+        mixture_fractions();              // at the drifted positions, with the soil's new solid fractions
         intrinsic_density();
         water_density_rate();
         Integrator::drift_density(water_, dt);
@@ -163,7 +172,8 @@ public:
     [[nodiscard]] Real stable_dt() const {
         const auto [vmax, amax] = max_speed_and_acceleration(water_);
         const Real nu = viscosity_ / eos_.reference_density;
-        return std::min(soil_.stable_dt(), criteria_.limits(kernel_.h, eos_.sound_speed, vmax, nu, amax).min());
+        return std::min(soil_.stable_dt(),
+                        criteria_.limits(kernel_.h, eos_.sound_speed, vmax, nu, amax).min());
     }
 
     /// First non-finite field of either phase, as text naming the particle; empty when all are finite.
@@ -208,9 +218,11 @@ public:
         double sw = 0.0, swp = 0.0;
         water_cells_.for_each_range(p, [&](std::size_t b, std::size_t e) {
             for (std::size_t j = b; j < e; ++j) {
-                const double dx = px - static_cast<double>(water_.x[0][j]), dy = py - static_cast<double>(water_.x[1][j]);
-                const double w = static_cast<double>(kernel_.W(static_cast<Real>(std::sqrt(dx * dx + dy * dy)))) *
-                                 static_cast<double>(water_.m[j] / water_.rho[j]);
+                const double dx = px - static_cast<double>(water_.x[0][j]),
+                             dy = py - static_cast<double>(water_.x[1][j]);
+                const double w =
+                    static_cast<double>(kernel_.W(static_cast<Real>(std::sqrt(dx * dx + dy * dy)))) *
+                    static_cast<double>(water_.m[j] / water_.rho[j]);
                 sw += w;
                 swp += w * static_cast<double>(excess_pressure(j));
             }
@@ -233,9 +245,12 @@ public:
     [[nodiscard]] const Set& water_wall() const { return wall_; }
     /// phi_l of every water particle (indexed like water()).
     [[nodiscard]] const std::vector<Real>& fluid_fraction() const { return phi_l_; }
-    /// Pore pressure and its gradient at every soil particle (indexed like soil()), from the last force update.
+    /// Pore pressure and its gradient at every soil particle (indexed like soil()), from the last force
+    /// update.
     [[nodiscard]] const std::vector<Real>& soil_pore_pressure() const { return soil_p_; }
-    [[nodiscard]] const std::array<std::vector<Real>, Dim>& soil_pore_pressure_gradient() const { return soil_grad_p_; }
+    [[nodiscard]] const std::array<std::vector<Real>, Dim>& soil_pore_pressure_gradient() const {
+        return soil_grad_p_;
+    }
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
     [[nodiscard]] const TaitEquationOfState<Real>& eos() const { return eos_; }
     [[nodiscard]] Real hydraulic_conductivity() const { return drag_.hydraulic_conductivity; }
@@ -246,7 +261,8 @@ public:
         soil_.save(ck);
         ck.sets.push_back(water_);
         ck.fields["water_phi_filter"] = std::vector<double>(phi_by_id_.begin(), phi_by_id_.end());
-        ck.fields["two_fluid_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_), phi_time_};
+        ck.fields["two_fluid_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_),
+                                        phi_time_};
     }
 
     template <class Checkpoint>
@@ -288,7 +304,8 @@ public:
     /// buoyancy from it, without the equation of state.
     template <class F>
     void impose_pressure(F&& pressure_of) {
-        for (std::size_t i = 0; i < water_.size(); ++i) water_.p[i] = pressure_of(water_.x[0][i], water_.x[1][i]);
+        for (std::size_t i = 0; i < water_.size(); ++i)
+            water_.p[i] = pressure_of(water_.x[0][i], water_.x[1][i]);
         water_wall_state();
         buoyancy();
     }
@@ -322,14 +339,16 @@ private:
         return kinematic_fraction_ ? soil_.soil().rho[k] / grain_density_ : state[k];
     }
 
-    /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water particle.
+    /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water
+    /// particle.
     void mixture_fractions() {
         const Set& s = soil_.soil();
         const auto& phi = soil_.state().solid_fraction;
         const CellList<Dim, Real>& soil_cells = soil_.cells();
         const std::size_t ns = s.size(), nw = wall_.size(), n = water_.size();
         soil_volume_.resize(ns);
-        for (std::size_t k = 0; k < ns; ++k) soil_volume_[k] = s.m[k] / s.rho[k];
+        for (std::size_t k = 0; k < ns; ++k)
+            soil_volume_[k] = s.m[k] / s.rho[k];
         wall_phi_.assign(nw, Real(0));
 #pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
@@ -354,15 +373,16 @@ private:
             soil_cells.for_each_range(xi, [&](std::size_t b, std::size_t e) {
                 for (std::size_t k = b; k < e; ++k) {
                     const Real dx = xi[0] - s.x[0][k], dy = xi[1] - s.x[1][k];
-                    phis += kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
+                    phis +=
+                        kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
                 }
             });
             if (!(phis > Real(0))) { // no soil within the support (most of the tank): clear water
                 phi_l_[i] = Real(1);
                 continue;
             }
-            // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so the
-            // interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
+            // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so
+            // the interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
             Real norm = 0;
             water_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
                 for (std::size_t j = b; j < e; ++j) {
@@ -385,11 +405,15 @@ private:
         // noise of the soil's positions, which the stiff water would otherwise turn into pressure noise.
         if (phi_by_id_.empty()) {
             phi_by_id_.assign(n, Real(1));
-            for (std::size_t i = 0; i < n; ++i) phi_by_id_[static_cast<std::size_t>(water_.id[i])] = phi_l_[i];
+            for (std::size_t i = 0; i < n; ++i)
+                phi_by_id_[static_cast<std::size_t>(water_.id[i])] = phi_l_[i];
             phi_time_ = time_;
         }
         const Real tau = static_cast<Real>(case_.pore.fraction_relaxation_time);
-        const Real keep = tau > Real(0) ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau))) : Real(0);
+        const Real keep =
+            tau > Real(0)
+                ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
+                : Real(0);
         phi_time_ = time_;
         for (std::size_t i = 0; i < n; ++i) {
             Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
@@ -412,7 +436,8 @@ private:
     void update_pressure() {
         const std::size_t n = water_.size();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) water_.p[i] = eos_.pressure(rho_t_[i]);
+        for (std::size_t i = 0; i < n; ++i)
+            water_.p[i] = eos_.pressure(rho_t_[i]);
     }
 
     /// Adami et al. 2012 on the intrinsic density: p_w = (sum p W + g . sum rho~ r W) / sum W, clamped at 0;
@@ -420,7 +445,8 @@ private:
     void water_wall_state() {
         const std::size_t nw = wall_.size();
         wall_rho_t_.resize(nw);
-        for (int d = 0; d < Dim; ++d) ghost_v_[d].resize(nw);
+        for (int d = 0; d < Dim; ++d)
+            ghost_v_[d].resize(nw);
 #pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
             const Vec<Dim, Real> xw = wall_.position(w);
@@ -450,7 +476,8 @@ private:
     }
 
     /// Pore pressure and its gradient at every soil particle (linear least-squares fit of the water and wall
-    /// pressures, models/buoyancy.hpp), and the buoyancy -grad p / rho~_s as the soil's external acceleration.
+    /// pressures, models/buoyancy.hpp), and the buoyancy -grad p / rho~_s as the soil's external
+    /// acceleration.
     void buoyancy() {
         const Set& s = soil_.soil();
         const std::size_t ns = s.size();
@@ -496,7 +523,8 @@ private:
         const Real delta_term = Real(2) * static_cast<Real>(case_.density_diffusion) * kernel_.h * c0;
         const Real hydro = eos_.reference_density / (c0 * c0);
         const Real gx = gravity_[0], gy = gravity_[1];
-        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(), *fvy = water_.v[1].data();
+        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(),
+                   *fvy = water_.v[1].data();
         const Real *vol = volume_.data(), *rt = rho_t_.data();
         const Real *wx = wall_.x[0].data(), *wy = wall_.x[1].data();
         const Real wvol = volume0_;
@@ -520,16 +548,17 @@ private:
 #pragma omp simd reduction(+ : div)
                 for (std::size_t j = b; j < e; ++j) {
                     const Real dx = xi - wx[j], dy = yi - wy[j];
-                    div += wvol * (vxi * dx + vyi * dy) * kernel_.F(std::sqrt(dx * dx + dy * dy)); // walls at rest
+                    div += wvol * (vxi * dx + vyi * dy) *
+                           kernel_.F(std::sqrt(dx * dx + dy * dy)); // walls at rest
                 }
             });
             water_.drho[i] = water_.rho[i] * div - phi_l_[i] * delta_term * diff;
         }
     }
 
-    /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P = p/rho~^2,
-    /// 1/rho~, m~ = rho~ V: pressure, Monaghan artificial viscosity, Morris laminar viscosity, gravity. Drag is
-    /// applied separately (exchange_drag).
+    /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P =
+    /// p/rho~^2, 1/rho~, m~ = rho~ V: pressure, Monaghan artificial viscosity, Morris laminar viscosity,
+    /// gravity. Drag is applied separately (exchange_drag).
     void water_acceleration() {
         const std::size_t n = water_.size(), nw = wall_.size();
         P_.resize(n);
@@ -548,12 +577,14 @@ private:
             wP_[w] = wall_.p[w] * winv_[w] * winv_[w];
             wmt_[w] = wall_rho_t_[w] * volume0_;
         }
-        const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(), water_.v[1].data(),
-                                            P_.data(),          inv_.data(),        mt_.data()};
-        const detail::PairSource<Real> wsrc{wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(),
-                                            wP_.data(),        winv_.data(),      wmt_.data()};
-        momentum_rate(kernel_, wcsph_, gravity_, fsrc, n, water_cells_, wsrc, nw, wall_cells_, water_.a[0].data(),
-                      water_.a[1].data());
+        const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
+                                            water_.v[1].data(), P_.data(),          inv_.data(),
+                                            mt_.data()};
+        const detail::PairSource<Real> wsrc{wall_.x[0].data(),  wall_.x[1].data(), ghost_v_[0].data(),
+                                            ghost_v_[1].data(), wP_.data(),        winv_.data(),
+                                            wmt_.data()};
+        momentum_rate(kernel_, wcsph_, gravity_, fsrc, n, water_cells_, wsrc, nw, wall_cells_,
+                      water_.a[0].data(), water_.a[1].data());
     }
 
     /// The momentum soil particle k receives from water particle j over dt (header comment); computed by the
@@ -574,7 +605,8 @@ private:
 
     [[nodiscard]] static Vec<Dim, Real> velocity(const Set& s, std::size_t i) {
         Vec<Dim, Real> v;
-        for (int d = 0; d < Dim; ++d) v[d] = s.v[d][i];
+        for (int d = 0; d < Dim; ++d)
+            v[d] = s.v[d][i];
         return v;
     }
 
@@ -594,7 +626,8 @@ private:
             pair_start_[k + 1] = pair_start_[k] + count;
         }
         pair_water_.resize(pair_start_[ns]);
-        for (int d = 0; d < Dim; ++d) pair_impulse_[d].resize(pair_start_[ns]);
+        for (int d = 0; d < Dim; ++d)
+            pair_impulse_[d].resize(pair_start_[ns]);
 #pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             std::size_t slot = pair_start_[k];
@@ -603,16 +636,20 @@ private:
                 for (std::size_t j = b; j < e; ++j, ++slot) {
                     const Vec<Dim, Real> Jkj = drag_impulse(k, j, dt, g);
                     pair_water_[slot] = j;
-                    for (int d = 0; d < Dim; ++d) pair_impulse_[d][slot] = Jkj[d];
+                    for (int d = 0; d < Dim; ++d)
+                        pair_impulse_[d][slot] = Jkj[d];
                     J += Jkj;
                 }
             });
-            for (int d = 0; d < Dim; ++d) s.v[d][k] += J[d] / s.m[k];
+            for (int d = 0; d < Dim; ++d)
+                s.v[d][k] += J[d] / s.m[k];
         }
         for (int d = 0; d < Dim; ++d) {
             water_dv_[d].assign(n, Real(0));
-            for (std::size_t q = 0; q < pair_water_.size(); ++q) water_dv_[d][pair_water_[q]] -= pair_impulse_[d][q];
-            for (std::size_t j = 0; j < n; ++j) water_.v[d][j] += water_dv_[d][j] / water_.m[j];
+            for (std::size_t q = 0; q < pair_water_.size(); ++q)
+                water_dv_[d][pair_water_[q]] -= pair_impulse_[d][q];
+            for (std::size_t j = 0; j < n; ++j)
+                water_.v[d][j] += water_dv_[d][j] / water_.m[j];
         }
     }
 
@@ -635,7 +672,7 @@ private:
     std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_;
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<Real> soil_p_;
-    std::vector<std::size_t> pair_start_, pair_water_;   ///< drag pairs of the step (exchange_drag)
+    std::vector<std::size_t> pair_start_, pair_water_; ///< drag pairs of the step (exchange_drag)
     std::array<std::vector<Real>, Dim> pair_impulse_, water_dv_;
     std::array<std::vector<Real>, Dim> soil_grad_p_;
     std::vector<Real> phi_by_id_; ///< filtered phi_l of every water particle, by id (water ids are 0..n-1)

@@ -43,8 +43,8 @@ struct LinearFit2 {
     }
 
     struct Result {
-        bool ok = false;        ///< false: too few or collinear samples (the caller falls back)
-        Real value = 0;         ///< a: the field at x_i
+        bool ok = false;         ///< false: too few or collinear samples (the caller falls back)
+        Real value = 0;          ///< a: the field at x_i
         Vec<2, Real> gradient{}; ///< b
     };
 
@@ -68,7 +68,8 @@ struct LinearFit2 {
 
 /// Eq. (13), first term, per unit soil mass: -grad p / rho~_s (m/s^2).
 template <class Real>
-[[nodiscard]] constexpr Vec<2, Real> buoyancy_acceleration(const Vec<2, Real>& pore_pressure_gradient, Real grain_density) {
+[[nodiscard]] constexpr Vec<2, Real> buoyancy_acceleration(const Vec<2, Real>& pore_pressure_gradient,
+                                                           Real grain_density) {
     return pore_pressure_gradient * (Real(-1) / grain_density);
 }
 
