@@ -13,3 +13,10 @@ target_compile_definitions(test_validation_dry PRIVATE
   GRANVAL_EXE="$<TARGET_FILE:granval>" GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_validation_dry granval)
 gtest_discover_tests(test_validation_dry PROPERTIES LABELS validation TIMEOUT 7200 DISCOVERY_TIMEOUT 60)
+add_executable(test_validation_two_fluid test_two_fluid_validation.cpp)
+target_include_directories(test_validation_two_fluid PRIVATE ${PROJECT_SOURCE_DIR}/tests/regression)
+target_link_libraries(test_validation_two_fluid PRIVATE GTest::gtest_main granval::core granval_warnings)
+target_compile_definitions(test_validation_two_fluid PRIVATE
+  GRANVAL_EXE="$<TARGET_FILE:granval>" GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_validation_two_fluid granval)
+gtest_discover_tests(test_validation_two_fluid PROPERTIES LABELS validation TIMEOUT 7200 DISCOVERY_TIMEOUT 60)

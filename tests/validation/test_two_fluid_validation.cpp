@@ -1,0 +1,93 @@
+// Validation of the submerged collapse (docs/validation.md, "## Submerged collapse"): the behaviour Wang et
+// al. (2017) report for the two-fluid model, issue by issue: a column behind its gate stays at rest, loose
+// compacts (positive excess pore pressure) and dense dilates (negative), their collapse durations and ratio,
+// the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, E = 15 MPa as the dry validation; about 40 min on
+// 2 cores; not in CI (label validation). At the time of writing the durations, their ratio and the glycerine
+// slow-down fail, as docs/validation.md records.
+#include "cli_helpers.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <numeric>
+
+using namespace granval::test;
+namespace fs = std::filesystem;
+
+namespace {
+struct CaseRun {
+    std::map<std::string, std::vector<double>> diag;
+    double duration = std::nan(""), runout = std::nan("");
+    double early_excess = 0; ///< Pa, mean over the outputs in (0, 0.3] s of the column mean
+};
+
+double json_number(const std::string& js, const std::string& key) {
+    const auto at = js.find("\"" + key + "\": ");
+    if (at == std::string::npos) return std::nan("");
+    const std::string rest = js.substr(at + key.size() + 4);
+    return rest.rfind("null", 0) == 0 ? std::nan("") : std::stod(rest);
+}
+
+CaseRun run_case(const std::string& name, const std::string& file, double end, const std::string& sets = "") {
+    const fs::path out = fresh_dir("v2f_" + name);
+    const Result r = run("simulate " + source("data/cases/" + file + ".toml") + " --out " + out.string() +
+                         " --dx 0.005 --quiet --set output.particles=false --set output.interval=0.02"
+                         " --set soil.youngs_modulus=15e6 --set sph.threads=1 --end-time " +
+                         std::to_string(end) + " " + sets);
+    EXPECT_EQ(r.code, 0) << r.output;
+    CaseRun run;
+    run.diag = read_csv(out / "diagnostics.csv");
+    const std::string js = read_text(out / "run.json");
+    run.duration = json_number(js, "collapse_duration");
+    run.runout = json_number(js, "runout");
+    const auto& t = run.diag["t"];
+    const auto& pe = run.diag["excess_pore_pressure_mean"];
+    double sum = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (t[k] > 0 && t[k] <= 0.3 + 1e-9) sum += pe[k], ++n;
+    run.early_excess = n > 0 ? sum / n : std::nan("");
+    std::cout << name << ": duration " << run.duration << " s, runout " << run.runout << ", excess 0-0.3 s "
+              << run.early_excess << " Pa\n";
+    return run;
+}
+} // namespace
+
+TEST(TwoFluidValidation, ColumnAtRestStaysAtRest) {
+    const CaseRun r = run_case("at_rest", "water_dense_at_rest", 0.5);
+    const auto& v = r.diag.at("max_speed");
+    EXPECT_LT(*std::max_element(v.begin(), v.end()), 1e-3) << "m/s over 0.5 s";
+    EXPECT_LT(std::abs(r.diag.at("excess_pore_pressure_mean").back()), 0.02 * 1000 * 9.81 * 0.1)
+        << "Pa: ~0 against the 981 Pa hydrostatic pressure at the floor";
+}
+
+TEST(TwoFluidValidation, LooseAndDenseInWater) {
+    const CaseRun loose = run_case("water_loose", "water_loose", 3.0);
+    const CaseRun dense = run_case("water_dense", "water_dense", 4.5);
+    EXPECT_GT(loose.early_excess, 0.0);
+    EXPECT_LT(dense.early_excess, 0.0);
+    EXPECT_GT(dense.diag.at("water_fraction_mean").back(), dense.diag.at("water_fraction_mean").front());
+    EXPECT_NEAR(loose.duration, 2.41, 0.25 * 2.41)
+        << "the paper's loose collapse in water (NaN: not settled)";
+    EXPECT_NEAR(dense.duration, 3.95, 0.25 * 3.95) << "the paper's dense collapse in water";
+    EXPECT_NEAR(dense.duration / loose.duration, 1.64, 0.3);
+    // K3 = 0 (no dilatancy): loose and dense nearly alike, runouts within 30 % of each other.
+    const CaseRun loose0 = run_case("water_loose_k3_0", "water_loose", 3.0, "--set soil.k3=0");
+    const CaseRun dense0 = run_case("water_dense_k3_0", "water_dense", 3.0, "--set soil.k3=0");
+    EXPECT_NEAR(dense0.runout / loose0.runout, 1.0, 0.3);
+    EXPECT_GT(loose.runout / dense.runout, 2.0 * loose0.runout / dense0.runout)
+        << "the difference is dilatancy's";
+    // Lower k, slower collapse.
+    const CaseRun low_k =
+        run_case("water_loose_k_low", "water_loose", 3.0, "--set fluid.hydraulic_conductivity=1e-4");
+    EXPECT_LT(low_k.runout, loose.runout);
+}
+
+TEST(TwoFluidValidation, GlycerineSolution) {
+    const CaseRun water = run_case("water_loose_1s", "water_loose", 1.0);
+    const CaseRun loose = run_case("glycerine_loose", "glycerine_loose", 1.0);
+    const CaseRun dense = run_case("glycerine_dense", "glycerine_dense", 1.0);
+    // At least 5x slower: the glycerine front after 1 s has gone at most a fifth as far as in water.
+    EXPECT_LT(loose.runout, 0.2 * water.runout);
+    const auto& v = dense.diag.at("max_speed");
+    EXPECT_LT(v.back(), 1e-3) << "m/s: the dense column only creeps";
+}
