@@ -518,42 +518,26 @@ private:
 
     /// Continuity on the apparent density with delta-SPH on the intrinsic one (header comment).
     void water_density_rate() {
-        const std::size_t n = water_.size();
-        const Real c0 = eos_.sound_speed;
-        const Real delta_term = Real(2) * static_cast<Real>(case_.density_diffusion) * kernel_.h * c0;
-        const Real hydro = eos_.reference_density / (c0 * c0);
-        const Real gx = gravity_[0], gy = gravity_[1];
-        const Real *fx = water_.x[0].data(), *fy = water_.x[1].data(), *fvx = water_.v[0].data(),
-                   *fvy = water_.v[1].data();
-        const Real *vol = volume_.data(), *rt = rho_t_.data();
-        const Real *wx = wall_.x[0].data(), *wy = wall_.x[1].data();
-        const Real wvol = volume0_;
-#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) {
-            const Real xi = fx[i], yi = fy[i], vxi = fvx[i], vyi = fvy[i], rti = rt[i];
-            Real div = 0, diff = 0;
-            const Vec<Dim, Real> pos{{xi, yi}};
-            water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-#pragma omp simd reduction(+ : div, diff)
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xi - fx[j], dy = yi - fy[j];
-                    const Real F = kernel_.F(std::sqrt(dx * dx + dy * dy));
-                    const Real vr = (vxi - fvx[j]) * dx + (vyi - fvy[j]) * dy;
-                    const Real rho_h = -hydro * (gx * dx + gy * dy);
-                    div += vol[j] * vr * F;
-                    diff += vol[j] * (rt[j] - rti - rho_h) * F;
-                }
-            });
-            wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-#pragma omp simd reduction(+ : div)
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xi - wx[j], dy = yi - wy[j];
-                    div += wvol * (vxi * dx + vyi * dy) *
-                           kernel_.F(std::sqrt(dx * dx + dy * dy)); // walls at rest
-                }
-            });
-            water_.drho[i] = water_.rho[i] * div - phi_l_[i] * delta_term * diff;
-        }
+        const std::size_t n = water_.size(), nw = wall_.size();
+        const Real delta_term = Real(2) * wcsph_.density_diffusion * kernel_.h * eos_.sound_speed;
+        diffusion_.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+            diffusion_[i] = phi_l_[i] * delta_term / water_.rho[i];
+        wall_volume_.assign(nw, volume0_);
+        // drho_i = rho_i (sum_j V_j v_ij . grad W_ij - (phi_l,i delta_term / rho_i) sum_j V_j (rho~_j -
+        // rho~_i - rho~^H_ji) F_ij); walls at rest with their volumes, no diffusion from walls.
+        const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
+                                            water_.v[1].data(), rho_t_.data(),      volume_.data(),
+                                            volume_.data()};
+        const detail::PairSource<Real> wsrc{wall_.x[0].data(),
+                                            wall_.x[1].data(),
+                                            wall_.v[0].data(),
+                                            wall_.v[1].data(),
+                                            nullptr,
+                                            wall_volume_.data(),
+                                            nullptr};
+        density_rate(kernel_, eos_, gravity_, fsrc, n, water_cells_, wsrc, nw, wall_cells_, water_.rho.data(),
+                     diffusion_.data(), delta_term, water_.drho.data());
     }
 
     /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P =
@@ -669,7 +653,7 @@ private:
     Set water_, wall_;
     CellList<Dim, Real> water_cells_, wall_cells_;
     std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_, wall_rho_t_;
-    std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_;
+    std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_, diffusion_, wall_volume_;
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<Real> soil_p_;
     std::vector<std::size_t> pair_start_, pair_water_; ///< drag pairs of the step (exchange_drag)

@@ -96,33 +96,27 @@ inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& 
 }
 } // namespace detail
 
-/// Density rate of every fluid particle (continuity + delta-SPH); writes fluid.drho. The loops run over
-/// whole candidate ranges without branches (the kernel is zero beyond its support and every term vanishes
-/// for j = i), so they vectorise.
+/// The pair loop of compute_density_rate on arrays: sources {x, y, vx, vy, f0 = the density the diffusion
+/// smooths, f1 = the weight of the divergence term (m), f2 = volume} of the n fluid particles, {x, y, vx, vy,
+/// -, f1} of the nw walls; per particle i (nullptr = 1 and delta_term)
+///     drho_i = scale_i sum_j (f1_j v_ij . x_ij - delta_i f2_j (f0_j - f0_i - rho^H_ji)) F_ij.
+/// The two-fluid solver runs it with f0 = rho~, f1 = f2 = V, scale = rho and delta = phi_l delta_term / rho.
 template <int Dim, class Real, class Kernel>
-void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par,
-                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
-                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
-                          const ParticleSet<Dim, Real>& wall, const CellList<Dim, Real>& wall_cells) {
+void density_rate(const Kernel& kernel, const TaitEquationOfState<Real>& eos, const Vec<Dim, Real>& gravity,
+                  const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
+                  const detail::PairSource<Real>& wsrc, std::size_t nw, const CellList<Dim, Real>& wall_cells,
+                  const Real* scale, const Real* delta, Real delta_term, Real* drho_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
     constexpr std::size_t W = detail::kPairLanes<Real>;
-    const std::size_t n = fluid.size(), nw = wall.size();
-    const Real c0 = par.eos.sound_speed;
-    const Real delta_term = Real(2) * par.density_diffusion * kernel.h * c0;
-    const Real hydro = par.eos.reference_density / (c0 * c0);
+    const Real c0 = eos.sound_speed;
+    const Real hydro = eos.reference_density / (c0 * c0);
     const Real gx = gravity[0], gy = gravity[1];
     const auto gradient = kernel.gradient_factor();
-    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(),
-                                        fluid.v[1].data(), fluid.rho.data(),  fluid.m.data(),
-                                        fq.volume.data()};
-    const detail::PairSource<Real> wsrc{wall.x[0].data(), wall.x[1].data(), wall.v[0].data(),
-                                        wall.v[1].data(), nullptr,          wall.m.data(),
-                                        nullptr};
-    Real* drho_out = fluid.drho.data();
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
     for (std::size_t i = 0; i < n; ++i) {
         const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i], rhoi = fsrc.f0[i];
+        const Real delta_i = delta ? delta[i] : delta_term;
         alignas(64) Real acc[W] = {};
         const Vec<Dim, Real> pos{{xi, yi}};
         // sum_j (m_j v_ij . x_ij - delta_term V_j (rho_j - rho_i - rho^H_ji)) F_ij
@@ -137,7 +131,7 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
                 const Real F = gradient(std::sqrt(dx * dx + dy * dy));
                 const Real vr = (vxi - svx[j]) * dx + (vyi - svy[j]) * dy;
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
-                const Real term = (sm[j] * vr - delta_term * svol[j] * (srho[j] - rhoi - rho_h)) * F;
+                const Real term = (sm[j] * vr - delta_i * svol[j] * (srho[j] - rhoi - rho_h)) * F;
                 sum[l] += j >= lo && j < e ? term : Real(0);
             }
         };
@@ -170,8 +164,28 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
         Real drho = 0;
         for (std::size_t l = 0; l < W; ++l)
             drho += acc[l];
-        drho_out[i] = drho;
+        drho_out[i] = scale ? scale[i] * drho : drho;
     }
+}
+
+/// Density rate of every fluid particle (continuity + delta-SPH); writes fluid.drho. The loops run over
+/// whole candidate ranges without branches (the kernel is zero beyond its support and every term vanishes
+/// for j = i), so they vectorise.
+template <int Dim, class Real, class Kernel>
+void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par,
+                          const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
+                          const PairQuotients<Real>& fq, const CellList<Dim, Real>& fluid_cells,
+                          const ParticleSet<Dim, Real>& wall, const CellList<Dim, Real>& wall_cells) {
+    const detail::PairSource<Real> fsrc{fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(),
+                                        fluid.v[1].data(), fluid.rho.data(),  fluid.m.data(),
+                                        fq.volume.data()};
+    const detail::PairSource<Real> wsrc{wall.x[0].data(), wall.x[1].data(), wall.v[0].data(),
+                                        wall.v[1].data(), nullptr,          wall.m.data(),
+                                        nullptr};
+    const Real delta_term = Real(2) * par.density_diffusion * kernel.h * par.eos.sound_speed;
+    const Real* uniform = nullptr; // scale 1, delta_term for every particle
+    density_rate(kernel, par.eos, gravity, fsrc, fluid.size(), fluid_cells, wsrc, wall.size(), wall_cells, uniform,
+                 uniform, delta_term, fluid.drho.data());
 }
 
 /// The pair loop of compute_acceleration on arrays: sources {x, y, vx, vy, P = p/rho^2, 1/rho, m} of the n
