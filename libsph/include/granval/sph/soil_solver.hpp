@@ -77,9 +77,10 @@ public:
 
     explicit SoilSolver(const CaseSpec& c)
         : case_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
-          model_(DruckerPrager<Real>::from({static_cast<Real>(c.soil.youngs_modulus), static_cast<Real>(c.soil.poisson_ratio),
-                                            static_cast<Real>(c.soil.friction_angle), static_cast<Real>(c.soil.dilatancy_angle),
-                                            static_cast<Real>(c.soil.cohesion)})),
+          model_(DruckerPrager<Real>::from(
+              {static_cast<Real>(c.soil.youngs_modulus), static_cast<Real>(c.soil.poisson_ratio),
+               static_cast<Real>(c.soil.friction_angle), static_cast<Real>(c.soil.dilatancy_angle),
+               static_cast<Real>(c.soil.cohesion)})),
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
           buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
@@ -97,7 +98,8 @@ public:
     SoilSolver& operator=(const SoilSolver&) = delete;
 
     /// Lays out the column (square lattice), its geostatic stress regularised onto the cone (the K0 state
-    /// lies outside it for theta = 25 deg, docs/models.md), the tank walls and, if the case has one, the gate.
+    /// lies outside it for theta = 25 deg, docs/models.md), the tank walls and, if the case has one, the
+    /// gate.
     void initialise() {
         soil_ = Set{};
         soil_.name = "soil";
@@ -107,7 +109,8 @@ public:
         const SoilSpec& s = case_.soil;
         const double dx = case_.dx;
         // Effective (skeleton) stress from the weight, buoyant when submerged (MODEL.md sec. 2).
-        const double unit_weight = s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
+        const double unit_weight =
+            s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));
         const auto ny = static_cast<std::int64_t>(std::floor(s.column_height / dx + 1e-9));
         std::int64_t id = 0;
@@ -117,7 +120,8 @@ public:
                 const double y = (static_cast<double>(j) + 0.5) * dx;
                 soil_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
                           static_cast<Real>(static_cast<double>(bulk_density_) * dx * dx), id++);
-                const Tensor geo = model_.geostatic_stress(static_cast<Real>(s.column_height - y), static_cast<Real>(unit_weight));
+                const Tensor geo = model_.geostatic_stress(static_cast<Real>(s.column_height - y),
+                                                           static_cast<Real>(unit_weight));
                 state_.stress.push_back(model_.regularise(geo, model_.friction_angle).stress);
                 state_.plastic_strain.push_back(0);
                 state_.solid_fraction.push_back(static_cast<Real>(s.solid_fraction));
@@ -132,7 +136,8 @@ public:
                 if (i >= 0 && i < tx && j >= 0) continue;
                 const double x = (static_cast<double>(i) + 0.5) * case_.tank_length / static_cast<double>(tx);
                 const double y = (static_cast<double>(j) + 0.5) * dx;
-                wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_, wall_mass, id++);
+                wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
+                          wall_mass, id++);
             }
         gate_id0_ = id;
         if (case_.gate.present) {
@@ -141,7 +146,8 @@ public:
                 for (int k = 0; k < layers; ++k) {
                     const double x = case_.gate.x + (static_cast<double>(k) + 0.5) * dx;
                     const double y = (static_cast<double>(j) + 0.5) * dx;
-                    wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_, wall_mass, id++);
+                    wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
+                              wall_mass, id++);
                 }
             gate_in_place_ = true;
         }
@@ -150,8 +156,8 @@ public:
         update_forces();
     }
 
-    /// Removes the gate (removal = "instant") or sets it moving up at gate.lift_speed ("lifted"); called at t = 0.
-    /// removal = "kept" leaves it in place.
+    /// Removes the gate (removal = "instant") or sets it moving up at gate.lift_speed ("lifted"); called at t
+    /// = 0. removal = "kept" leaves it in place.
     void release() {
         if (!gate_in_place_ || case_.gate.removal == "kept") return;
         if (case_.gate.removal == "instant") {
@@ -207,8 +213,10 @@ public:
     void relax(double duration) {
         if (!(duration > 0.0)) return;
         damped_relaxation(duration, time_, soil_, [this](Real max_dt) { return step(max_dt); });
-        for (Real& e : state_.plastic_strain) e = 0;
-        std::fill(state_.solid_fraction.begin(), state_.solid_fraction.end(), static_cast<Real>(case_.soil.solid_fraction));
+        for (Real& e : state_.plastic_strain)
+            e = 0;
+        std::fill(state_.solid_fraction.begin(), state_.solid_fraction.end(),
+                  static_cast<Real>(case_.soil.solid_fraction));
         time_ = 0.0;
     }
 
@@ -255,7 +263,8 @@ public:
         ck.sets.back().name = "soil_wall";
         const std::size_t n = soil_.size();
         std::array<std::vector<double>, 4> sig;
-        for (auto& c : sig) c.resize(n);
+        for (auto& c : sig)
+            c.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
             sig[0][i] = static_cast<double>(state_.stress[i].xx);
             sig[1][i] = static_cast<double>(state_.stress[i].yy);
@@ -266,10 +275,13 @@ public:
         ck.fields["soil_stress_yy"] = sig[1];
         ck.fields["soil_stress_zz"] = sig[2];
         ck.fields["soil_stress_xy"] = sig[3];
-        ck.fields["soil_plastic_strain"] = std::vector<double>(state_.plastic_strain.begin(), state_.plastic_strain.end());
-        ck.fields["soil_solid_fraction"] = std::vector<double>(state_.solid_fraction.begin(), state_.solid_fraction.end());
+        ck.fields["soil_plastic_strain"] =
+            std::vector<double>(state_.plastic_strain.begin(), state_.plastic_strain.end());
+        ck.fields["soil_solid_fraction"] =
+            std::vector<double>(state_.solid_fraction.begin(), state_.solid_fraction.end());
         for (int d = 0; d < Dim; ++d)
-            ck.fields["soil_external_a" + std::to_string(d)] = std::vector<double>(external_a_[d].begin(), external_a_[d].end());
+            ck.fields["soil_external_a" + std::to_string(d)] =
+                std::vector<double>(external_a_[d].begin(), external_a_[d].end());
         ck.fields["soil_gate"] = {gate_in_place_ ? 1.0 : 0.0, gate_lifting_ ? 1.0 : 0.0};
         ck.fields["soil_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_)};
     }
@@ -293,13 +305,13 @@ public:
         wall_ = set_named("soil_wall");
         wall_.name = "wall";
         const std::size_t n = soil_.size();
-        const auto &xx = field("soil_stress_xx", n), &yy = field("soil_stress_yy", n), &zz = field("soil_stress_zz", n),
-                   &xy = field("soil_stress_xy", n), &ep = field("soil_plastic_strain", n),
-                   &phi = field("soil_solid_fraction", n);
+        const auto &xx = field("soil_stress_xx", n), &yy = field("soil_stress_yy", n),
+                   &zz = field("soil_stress_zz", n), &xy = field("soil_stress_xy", n),
+                   &ep = field("soil_plastic_strain", n), &phi = field("soil_solid_fraction", n);
         state_ = {};
         for (std::size_t i = 0; i < n; ++i) {
-            state_.stress.push_back({static_cast<Real>(xx[i]), static_cast<Real>(yy[i]), static_cast<Real>(zz[i]),
-                                     static_cast<Real>(xy[i])});
+            state_.stress.push_back({static_cast<Real>(xx[i]), static_cast<Real>(yy[i]),
+                                     static_cast<Real>(zz[i]), static_cast<Real>(xy[i])});
             state_.plastic_strain.push_back(static_cast<Real>(ep[i]));
             state_.solid_fraction.push_back(static_cast<Real>(phi[i]));
         }
@@ -307,7 +319,8 @@ public:
             const auto it = ck.fields.find("soil_external_a" + std::to_string(d));
             external_a_[d].clear();
             if (it != ck.fields.end() && it->second.size() == n)
-                for (double a : it->second) external_a_[d].push_back(static_cast<Real>(a));
+                for (double a : it->second)
+                    external_a_[d].push_back(static_cast<Real>(a));
         }
         const auto& gate = field("soil_gate", 2);
         gate_in_place_ = gate[0] != 0.0;
@@ -345,8 +358,10 @@ private:
                 lowest = std::min(lowest, wall_.x[1][w]);
             }
         // Gone once its lowest particle is a support above the initial column top.
-        if (lowest > static_cast<Real>(case_.soil.column_height) + kernel_.support()) remove_gate();
-        else wall_cells_.build(grid_, wall_);
+        if (lowest > static_cast<Real>(case_.soil.column_height) + kernel_.support())
+            remove_gate();
+        else
+            wall_cells_.build(grid_, wall_);
     }
 
     /// Cell list of the soil; the stress and plastic strain follow the reordering through the ids.
@@ -357,7 +372,8 @@ private:
         std::vector<std::size_t> where(soil_.size());
         const auto max_id = static_cast<std::size_t>(*std::max_element(before.begin(), before.end()));
         std::vector<std::size_t> slot(max_id + 1);
-        for (std::size_t k = 0; k < before.size(); ++k) slot[static_cast<std::size_t>(before[k])] = k;
+        for (std::size_t k = 0; k < before.size(); ++k)
+            slot[static_cast<std::size_t>(before[k])] = k;
         SoilState<Real> next;
         next.stress.resize(soil_.size());
         next.plastic_strain.resize(soil_.size());
@@ -372,7 +388,8 @@ private:
         if (!external_a_[0].empty())
             for (int d = 0; d < Dim; ++d) {
                 std::vector<Real> moved(soil_.size());
-                for (std::size_t i = 0; i < soil_.size(); ++i) moved[i] = external_a_[d][slot[static_cast<std::size_t>(soil_.id[i])]];
+                for (std::size_t i = 0; i < soil_.size(); ++i)
+                    moved[i] = external_a_[d][slot[static_cast<std::size_t>(soil_.id[i])]];
                 external_a_[d] = std::move(moved);
             }
     }
@@ -389,7 +406,8 @@ private:
     void extrapolate_wall_state() {
         const std::size_t nw = wall_.size();
         wall_stress_.assign(nw, Tensor{});
-        for (int d = 0; d < Dim; ++d) ghost_v_[d].resize(nw);
+        for (int d = 0; d < Dim; ++d)
+            ghost_v_[d].resize(nw);
         const Real support2 = kernel_.support() * kernel_.support();
 #pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
@@ -400,7 +418,8 @@ private:
             soil_cells_.for_each_range(xw, [&](std::size_t b, std::size_t e) {
                 for (std::size_t j = b; j < e; ++j) {
                     Vec<Dim, Real> r;
-                    for (int d = 0; d < Dim; ++d) r[d] = xw[d] - soil_.x[d][j];
+                    for (int d = 0; d < Dim; ++d)
+                        r[d] = xw[d] - soil_.x[d][j];
                     const Real r2 = norm2(r);
                     if (r2 >= support2) continue;
                     const Real wk = kernel_.W(std::sqrt(r2));
@@ -409,30 +428,37 @@ private:
                     // body force per unit volume: rho_s (g + the pore fluid's interaction acceleration)
                     Vec<Dim, Real> body = gravity_;
                     if (!external_a_[0].empty())
-                        for (int d = 0; d < Dim; ++d) body[d] += external_a_[d][j];
+                        for (int d = 0; d < Dim; ++d)
+                            body[d] += external_a_[d][j];
                     sum_rg += soil_.rho[j] * dot(body, r) * wk;
-                    for (int d = 0; d < Dim; ++d) sum_v[d] += soil_.v[d][j] * wk;
+                    for (int d = 0; d < Dim; ++d)
+                        sum_v[d] += soil_.v[d][j] * wk;
                 }
             });
             Vec<Dim, Real> vt{};
             Tensor sw{};
             if (sum_w > Real(0)) {
                 sw = (Real(1) / sum_w) * (sum_s - Tensor::isotropic(sum_rg));
-                for (int d = 0; d < Dim; ++d) vt[d] = sum_v[d] / sum_w;
+                for (int d = 0; d < Dim; ++d)
+                    vt[d] = sum_v[d] / sum_w;
             }
             const Vec<Dim, Real> n = wall_normal(w);
             const bool floor = n[1] > Real(0.5) && wall_.id[w] < gate_id0_;
             const bool frictional_floor = floor && basal_tan_ > Real(0);
             Vec<Dim, Real> vw = wall_.position(w);
-            for (int d = 0; d < Dim; ++d) vw[d] = wall_.v[d][w];
+            for (int d = 0; d < Dim; ++d)
+                vw[d] = wall_.v[d][w];
             if (free_slip_ || frictional_floor) {
                 // Mirror of the soil's velocity in the wall plane (moving with the wall's normal speed).
                 const Real vn = dot(vt, n), wn = dot(vw, n);
-                for (int d = 0; d < Dim; ++d) ghost_v_[d][w] = vt[d] - Real(2) * (vn - wn) * n[d];
-                sw.xy = frictional_floor ? std::clamp(sw.xy, -basal_tan_ * std::abs(sw.yy), basal_tan_ * std::abs(sw.yy))
-                                         : -sw.xy;
+                for (int d = 0; d < Dim; ++d)
+                    ghost_v_[d][w] = vt[d] - Real(2) * (vn - wn) * n[d];
+                sw.xy = frictional_floor
+                            ? std::clamp(sw.xy, -basal_tan_ * std::abs(sw.yy), basal_tan_ * std::abs(sw.yy))
+                            : -sw.xy;
             } else {
-                for (int d = 0; d < Dim; ++d) ghost_v_[d][w] = Real(2) * vw[d] - vt[d];
+                for (int d = 0; d < Dim; ++d)
+                    ghost_v_[d][w] = Real(2) * vw[d] - vt[d];
             }
             wall_stress_[w] = sw;
         }
@@ -457,13 +483,13 @@ private:
             };
             soil_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
                 for (std::size_t j = b; j < e; ++j)
-                    pair(xi - soil_.x[0][j], yi - soil_.x[1][j], soil_.v[0][j] - vxi, soil_.v[1][j] - vyi, soil_.m[j],
-                         soil_.m[j] / soil_.rho[j]);
+                    pair(xi - soil_.x[0][j], yi - soil_.x[1][j], soil_.v[0][j] - vxi, soil_.v[1][j] - vyi,
+                         soil_.m[j], soil_.m[j] / soil_.rho[j]);
             });
             wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
                 for (std::size_t j = b; j < e; ++j)
-                    pair(xi - wall_.x[0][j], yi - wall_.x[1][j], ghost_v_[0][j] - vxi, ghost_v_[1][j] - vyi, wall_.m[j],
-                         wall_.m[j] / wall_.rho[j]);
+                    pair(xi - wall_.x[0][j], yi - wall_.x[1][j], ghost_v_[0][j] - vxi, ghost_v_[1][j] - vyi,
+                         wall_.m[j], wall_.m[j] / wall_.rho[j]);
             });
             VelocityGradient<2, Real> L;
             L(0, 0) = l00;
@@ -482,7 +508,8 @@ private:
             // Critical state: this particle's psi from its phi (Eq. 10), theta + psi in the yield function
             // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8).
             const FlowAngles<Real> angles =
-                critical_state_ ? dilatancy_.angles(state_.solid_fraction[i], model_.friction_angle) : model_.angles();
+                critical_state_ ? dilatancy_.angles(state_.solid_fraction[i], model_.friction_angle)
+                                : model_.angles();
             const StressUpdate<Real> u = model_.update(state_.stress[i], L_[i], dt, angles);
             state_.stress[i] = u.stress;
             state_.plastic_strain[i] += u.plastic_shear_strain;
@@ -498,54 +525,83 @@ private:
     }
 
     void accelerate() {
-        const std::size_t n = soil_.size();
+        const std::size_t n = soil_.size(), nw = wall_.size();
         const Real h = kernel_.h, eta2 = Real(0.01) * h * h;
-        const Real alpha_c_h = static_cast<Real>(case_.soil.artificial_viscosity) * wave_speed_ * h;
+        // Pi_ij = -alpha c h v.x / ((r^2 + eta^2) (rho_i + rho_j) / 2)
+        const Real two_alpha_c_h =
+            Real(2) * static_cast<Real>(case_.soil.artificial_viscosity) * wave_speed_ * h;
         const Real eps = static_cast<Real>(case_.soil.artificial_stress);
-        std::vector<Tensor> S(n), R(n, Tensor{});
+        // Struct-of-arrays of sigma / rho^2 and of the artificial stress R for the pair loop (walls: R = 0),
+        // so that it runs branch-free over each candidate range and vectorises.
+        auto resize = [](std::array<std::vector<Real>, 6>& a, std::size_t size) {
+            for (auto& c : a)
+                c.assign(size, Real(0));
+        };
+        resize(soil_sr_, n);
+        resize(wall_sr_, nw);
         for (std::size_t i = 0; i < n; ++i) {
             const Real inv2 = Real(1) / (soil_.rho[i] * soil_.rho[i]);
-            S[i] = inv2 * state_.stress[i];
-            if (eps > 0) R[i] = artificial_stress(state_.stress[i], soil_.rho[i], eps);
-            soil_.p[i] = mean_pressure(state_.stress[i]);
+            const Tensor& sig = state_.stress[i];
+            soil_sr_[0][i] = inv2 * sig.xx;
+            soil_sr_[1][i] = inv2 * sig.yy;
+            soil_sr_[2][i] = inv2 * sig.xy;
+            if (eps > 0) {
+                const Tensor R = artificial_stress(sig, soil_.rho[i], eps);
+                soil_sr_[3][i] = R.xx;
+                soil_sr_[4][i] = R.yy;
+                soil_sr_[5][i] = R.xy;
+            }
+            soil_.p[i] = mean_pressure(sig);
         }
-        const std::size_t nw = wall_.size();
-        std::vector<Tensor> SW(nw);
-        for (std::size_t w = 0; w < nw; ++w) SW[w] = (Real(1) / (wall_.rho[w] * wall_.rho[w])) * wall_stress_[w];
+        for (std::size_t w = 0; w < nw; ++w) {
+            const Real inv2 = Real(1) / (wall_.rho[w] * wall_.rho[w]);
+            wall_sr_[0][w] = inv2 * wall_stress_[w].xx;
+            wall_sr_[1][w] = inv2 * wall_stress_[w].yy;
+            wall_sr_[2][w] = inv2 * wall_stress_[w].xy;
+        }
         const Real inv_wdx = Real(1) / w_dx_;
 #pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
-            const Real xi = soil_.x[0][i], yi = soil_.x[1][i], vxi = soil_.v[0][i], vyi = soil_.v[1][i], rhoi = soil_.rho[i];
+            const Real xi = soil_.x[0][i], yi = soil_.x[1][i], vxi = soil_.v[0][i], vyi = soil_.v[1][i],
+                       rhoi = soil_.rho[i];
+            const Real Sxx = soil_sr_[0][i], Syy = soil_sr_[1][i], Sxy = soil_sr_[2][i];
+            const Real Rxx = soil_sr_[3][i], Ryy = soil_sr_[4][i], Rxy = soil_sr_[5][i];
             Real ax = 0, ay = 0;
-            const Vec<Dim, Real> pos{{xi, yi}};
-            auto pair = [&](Real dx, Real dy, Real dvx, Real dvy, Real m, Real rhoj, const Tensor& Sj, const Tensor& Rj) {
-                // dv = v_i - v_j
-                const Real r2 = dx * dx + dy * dy;
-                const Real r = std::sqrt(r2);
-                const Real F = kernel_.F(r);
-                const Real vr = dvx * dx + dvy * dy;
-                const Real pi = vr < 0 ? -alpha_c_h * vr / ((r2 + eta2) * Real(0.5) * (rhoi + rhoj)) : Real(0);
-                Tensor T = S[i] + Sj;
-                if (eps > 0) {
+            // momentum of the candidates [b, e) of one source set (v: the soil's, or the walls' ghost
+            // velocity)
+            auto range = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
+                             const Real* svy, const Real* sm, const Real* srho,
+                             const std::array<std::vector<Real>, 6>& sr) {
+                const Real *const sxx = sr[0].data(), *const syy = sr[1].data(), *const sxy = sr[2].data();
+                const Real *const rxx = sr[3].data(), *const ryy = sr[4].data(), *const rxy = sr[5].data();
+                Real sum_x = 0, sum_y = 0;
+#pragma omp simd reduction(+ : sum_x, sum_y)
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi - sx[j], dy = yi - sy[j];
+                    const Real r2 = dx * dx + dy * dy;
+                    const Real r = std::sqrt(r2);
+                    const Real vr = std::min(Real(0), (vxi - svx[j]) * dx + (vyi - svy[j]) * dy);
+                    const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + srho[j]));
                     const Real f = kernel_.W(r) * inv_wdx;
-                    const Real f2 = f * f;
-                    T += (f2 * f2) * (R[i] + Rj);
+                    const Real f4 = (f * f) * (f * f);
+                    const Real txx = Sxx + sxx[j] + f4 * (Rxx + rxx[j]) - pi;
+                    const Real tyy = Syy + syy[j] + f4 * (Ryy + ryy[j]) - pi;
+                    const Real txy = Sxy + sxy[j] + f4 * (Rxy + rxy[j]);
+                    const Real mF = sm[j] * kernel_.F(r);
+                    sum_x += mF * (txx * dx + txy * dy);
+                    sum_y += mF * (txy * dx + tyy * dy);
                 }
-                T -= Tensor::isotropic(pi);
-                const Real mF = m * F;
-                ax += mF * (T.xx * dx + T.xy * dy);
-                ay += mF * (T.xy * dx + T.yy * dy);
+                ax += sum_x;
+                ay += sum_y;
             };
+            const Vec<Dim, Real> pos{{xi, yi}};
             soil_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j)
-                    pair(xi - soil_.x[0][j], yi - soil_.x[1][j], vxi - soil_.v[0][j], vyi - soil_.v[1][j], soil_.m[j],
-                         soil_.rho[j], S[j], R[j]);
+                range(b, e, soil_.x[0].data(), soil_.x[1].data(), soil_.v[0].data(), soil_.v[1].data(),
+                      soil_.m.data(), soil_.rho.data(), soil_sr_);
             });
-            const Tensor zero{};
             wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j)
-                    pair(xi - wall_.x[0][j], yi - wall_.x[1][j], vxi - ghost_v_[0][j], vyi - ghost_v_[1][j], wall_.m[j],
-                         wall_.rho[j], SW[j], zero);
+                range(b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(),
+                      wall_.m.data(), wall_.rho.data(), wall_sr_);
             });
             soil_.a[0][i] = ax + gravity_[0] + (external_a_[0].empty() ? Real(0) : external_a_[0][i]);
             soil_.a[1][i] = ay + gravity_[1] + (external_a_[1].empty() ? Real(0) : external_a_[1][i]);
@@ -557,7 +613,8 @@ private:
     DruckerPrager<Real> model_;
     Vec<Dim, Real> gravity_;
     Real bulk_density_;
-    Real buoyant_fraction_; ///< 1 - rho~_l / rho~_s when submerged (the effective stress carries the buoyant weight), else 1
+    Real buoyant_fraction_; ///< 1 - rho~_l / rho~_s when submerged (the effective stress carries the buoyant
+                            ///< weight), else 1
     bool free_slip_;
     Real basal_tan_;
     bool critical_state_;
@@ -571,6 +628,8 @@ private:
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<VelocityGradient<2, Real>> L_;
     std::array<std::vector<Real>, Dim> external_a_;
+    std::array<std::vector<Real>, 6> soil_sr_,
+        wall_sr_; ///< sigma/rho^2 (xx, yy, xy) and R (xx, yy, xy), per step
     CellList<Dim, Real> soil_cells_, wall_cells_;
     std::int64_t gate_id0_ = 0;
     bool gate_in_place_ = false, gate_lifting_ = false;
