@@ -465,31 +465,49 @@ private:
     }
 
     void velocity_gradient_and_density_rate() {
-        const std::size_t n = soil_.size();
+        const std::size_t n = soil_.size(), nw = wall_.size();
         L_.resize(n);
+        soil_volume_.resize(n);
+        wall_volume_.resize(nw);
+        for (std::size_t i = 0; i < n; ++i)
+            soil_volume_[i] = soil_.m[i] / soil_.rho[i];
+        for (std::size_t w = 0; w < nw; ++w)
+            wall_volume_[w] = wall_.m[w] / wall_.rho[w];
 #pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             const Real xi = soil_.x[0][i], yi = soil_.x[1][i], vxi = soil_.v[0][i], vyi = soil_.v[1][i];
             Real l00 = 0, l01 = 0, l10 = 0, l11 = 0, drho = 0;
-            const Vec<Dim, Real> pos{{xi, yi}};
-            auto pair = [&](Real dx, Real dy, Real dvx, Real dvy, Real m, Real vol) {
-                // dv = v_j - v_i; grad_i W = F (x_i - x_j)
-                const Real F = kernel_.F(std::sqrt(dx * dx + dy * dy));
-                l00 += vol * dvx * F * dx;
-                l01 += vol * dvx * F * dy;
-                l10 += vol * dvy * F * dx;
-                l11 += vol * dvy * F * dy;
-                drho -= m * (dvx * dx + dvy * dy) * F;
+            // the candidates [b, e) of one source set (v: the soil's, or the walls' ghost velocity);
+            // dv = v_j - v_i, grad_i W = F (x_i - x_j)
+            auto range = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
+                             const Real* svy, const Real* sm, const Real* svol) {
+                Real s00 = 0, s01 = 0, s10 = 0, s11 = 0, sd = 0;
+#pragma omp simd reduction(+ : s00, s01, s10, s11, sd)
+                for (std::size_t j = b; j < e; ++j) {
+                    const Real dx = xi - sx[j], dy = yi - sy[j];
+                    const Real dvx = svx[j] - vxi, dvy = svy[j] - vyi;
+                    const Real F = kernel_.F(std::sqrt(dx * dx + dy * dy));
+                    const Real vF = svol[j] * F;
+                    s00 += vF * dvx * dx;
+                    s01 += vF * dvx * dy;
+                    s10 += vF * dvy * dx;
+                    s11 += vF * dvy * dy;
+                    sd -= sm[j] * (dvx * dx + dvy * dy) * F;
+                }
+                l00 += s00;
+                l01 += s01;
+                l10 += s10;
+                l11 += s11;
+                drho += sd;
             };
+            const Vec<Dim, Real> pos{{xi, yi}};
             soil_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j)
-                    pair(xi - soil_.x[0][j], yi - soil_.x[1][j], soil_.v[0][j] - vxi, soil_.v[1][j] - vyi,
-                         soil_.m[j], soil_.m[j] / soil_.rho[j]);
+                range(b, e, soil_.x[0].data(), soil_.x[1].data(), soil_.v[0].data(), soil_.v[1].data(),
+                      soil_.m.data(), soil_volume_.data());
             });
             wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j)
-                    pair(xi - wall_.x[0][j], yi - wall_.x[1][j], ghost_v_[0][j] - vxi, ghost_v_[1][j] - vyi,
-                         wall_.m[j], wall_.m[j] / wall_.rho[j]);
+                range(b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(),
+                      wall_.m.data(), wall_volume_.data());
             });
             VelocityGradient<2, Real> L;
             L(0, 0) = l00;
@@ -628,6 +646,7 @@ private:
     std::array<std::vector<Real>, Dim> ghost_v_;
     std::vector<VelocityGradient<2, Real>> L_;
     std::array<std::vector<Real>, Dim> external_a_;
+    std::vector<Real> soil_volume_, wall_volume_; ///< m / rho, per step
     std::array<std::vector<Real>, 6> soil_sr_,
         wall_sr_; ///< sigma/rho^2 (xx, yy, xy) and R (xx, yy, xy), per step
     CellList<Dim, Real> soil_cells_, wall_cells_;
