@@ -43,6 +43,9 @@ namespace granval::sph {
 /// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
 /// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
+/// Wall-extrapolation loops (tens of candidates per wall particle, most walls with none) and the stress update
+/// (a few hundred flops per particle) are worth two threads from about a thousand particles.
+inline constexpr std::size_t kWallParallelThreshold = 1024;
 
 /// Per-particle soil state that travels with the particles when the set is reordered.
 template <class Real>
@@ -409,7 +412,7 @@ private:
         for (int d = 0; d < Dim; ++d)
             ghost_v_[d].resize(nw);
         const Real support2 = kernel_.support() * kernel_.support();
-#pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
+#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
             const Vec<Dim, Real> xw = wall_.position(w);
             Real sum_w = 0, sum_rg = 0;
@@ -521,7 +524,7 @@ private:
 
     void update_stress(Real dt) {
         const std::size_t n = soil_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+#pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             // Critical state: this particle's psi from its phi (Eq. 10), theta + psi in the yield function
             // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8).

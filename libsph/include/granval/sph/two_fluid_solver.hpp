@@ -350,7 +350,7 @@ private:
         for (std::size_t k = 0; k < ns; ++k)
             soil_volume_[k] = s.m[k] / s.rho[k];
         wall_phi_.assign(nw, Real(0));
-#pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
+#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
             const Vec<Dim, Real> xw = wall_.position(w);
             Real sw = 0, sp = 0;
@@ -447,7 +447,7 @@ private:
         wall_rho_t_.resize(nw);
         for (int d = 0; d < Dim; ++d)
             ghost_v_[d].resize(nw);
-#pragma omp parallel for schedule(static) if (nw > kSoilParallelThreshold)
+#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
         for (std::size_t w = 0; w < nw; ++w) {
             const Vec<Dim, Real> xw = wall_.position(w);
             Real sw = 0, sp = 0, srg = 0, svx = 0, svy = 0;
