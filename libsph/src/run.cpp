@@ -1,7 +1,5 @@
 // The run loop around a solver: outputs at fixed simulated-time intervals, progress, checkpoints,
 // interruption and resume, and the final files of the run folder (docs/formats.md).
-#include "granval/sph/simulate.hpp"
-
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/collapse.hpp"
 #include "granval/core/error.hpp"
@@ -10,18 +8,18 @@
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/output.hpp"
 #include "granval/sph/progress.hpp"
+#include "granval/sph/simulate.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/surface_profile.hpp"
 #include "granval/sph/two_fluid_solver.hpp"
 #include "granval/sph/water_solver.hpp"
 
-#include <omp.h>
-
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <iostream>
-#include <cmath>
+#include <omp.h>
 #include <optional>
 #include <sstream>
 
@@ -32,7 +30,9 @@ namespace fs = std::filesystem;
 namespace {
 
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void on_signal(int sig) {
+    g_signal.store(sig);
+}
 
 /// Installs SIGINT/SIGTERM handlers for the lifetime of the run, restores the previous ones after.
 class SignalGuard {
@@ -78,7 +78,8 @@ struct ProfileRecorder {
     explicit ProfileRecorder(const CaseSpec& spec) : x(profile_grid(spec.tank_length, spec.profile_dx)) {}
 
     SurfaceProfile record(const CaseSpec& spec, const ParticleSet<Dim, Real>& set, double time) {
-        SurfaceProfile p = surface_profile(set, spec.profile_dx, x.size(), spec.dx, spec.gate_x, +1, 2.0 * spec.dx);
+        SurfaceProfile p =
+            surface_profile(set, spec.profile_dx, x.size(), spec.dx, spec.gate_x, +1, 2.0 * spec.dx);
         t.push_back(time);
         h.push_back(p.h);
         front.push_back(p.front);
@@ -90,7 +91,8 @@ struct ProfileRecorder {
         ProfileSeries s;
         s.x = x;
         s.t = t;
-        for (const auto& row : h) s.h.insert(s.h.end(), row.begin(), row.end());
+        for (const auto& row : h)
+            s.h.insert(s.h.end(), row.begin(), row.end());
         s.front = front;
         s.source = "simulation";
         s.gate_x = spec.gate_x;
@@ -103,15 +105,17 @@ struct ProfileRecorder {
         s.provenance["phase"] = phase;
         s.provenance["dx"] = config::format_real(spec.dx);
         s.provenance["version"] = GRANVAL_VERSION;
-        s.provenance["definition"] = "h = top of the highest " + phase + " particle (y + dx/2) per bin; docs/formats.md";
+        s.provenance["definition"] =
+            "h = top of the highest " + phase + " particle (y + dx/2) per bin; docs/formats.md";
         return s;
     }
 };
 
 /// The run loop's part of a checkpoint, shared by both runners: clock, output bookkeeping, time series.
 template <class Checkpoint, class Solver, class Recorder>
-void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t outputs, double next_output, double wall,
-                        const TimeSeriesTable& diagnostics, const TimeSeriesTable& probes, const Recorder& profiles) {
+void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t outputs, double next_output,
+                        double wall, const TimeSeriesTable& diagnostics, const TimeSeriesTable& probes,
+                        const Recorder& profiles) {
     ck.time = solver.time();
     ck.steps = solver.steps();
     ck.outputs = outputs;
@@ -126,8 +130,8 @@ void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t output
 
 /// The inverse of record_bookkeeping, on resume.
 template <class Checkpoint, class Recorder>
-void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_output, double& wall, TimeSeriesTable& diagnostics,
-                         TimeSeriesTable& probes, Recorder& profiles) {
+void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_output, double& wall,
+                         TimeSeriesTable& diagnostics, TimeSeriesTable& probes, Recorder& profiles) {
     diagnostics.rows = std::move(ck.diagnostics);
     probes.rows = std::move(ck.probes);
     profiles.t = std::move(ck.profile_t);
@@ -140,7 +144,73 @@ void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_outp
 
 /// Particle-steps per second of one session of a run.
 inline double particle_steps_rate(long steps, std::size_t particles, double session_wall) {
-    return session_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / session_wall : 0.0;
+    return session_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / session_wall
+                            : 0.0;
+}
+
+/// The time loop both runners share: outputs at fixed simulated-time intervals, checkpoints on Ctrl-C and
+/// every output.checkpoint_interval of wall time, the non-finite check every 20 steps, and a failure that
+/// keeps what was written. `owner` provides output(wall), write_checkpoint_now(outputs, next_output, wall),
+/// finish(status, message, wall, steps_at_start, wall_before) and particles().
+template <class Owner, class Solver>
+RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const RunOptions& opt,
+                     std::size_t outputs_done, double next_output, double wall_before,
+                     std::chrono::steady_clock::time_point start) {
+    using Real = std::decay_t<decltype(solver.last_dt())>;
+    Progress progress(opt.quiet, spec.end_time);
+    auto wall_now = [&] {
+        return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    double last_checkpoint = wall_now();
+    const long steps_at_start = solver.steps();
+    const double eps = 1e-9 * spec.output_interval;
+    std::string failure;
+    try {
+        for (;;) {
+            if (solver.time() >= next_output - eps) {
+                owner.output(wall_now());
+                ++outputs_done;
+                next_output = static_cast<double>(outputs_done) * spec.output_interval;
+            }
+            if (solver.time() >= spec.end_time - eps) break;
+            if (const int sig = g_signal.load()) {
+                owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+                owner.finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start,
+                             wall_before);
+                throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
+                                  std::to_string(solver.steps()) +
+                                  ", t = " + config::format_real(solver.time()) +
+                                  " s; checkpoint written, continue with --resume");
+            }
+            const double target = std::min(next_output, spec.end_time);
+            solver.step(static_cast<Real>(std::max(target - solver.time(), 1e-30)));
+            if (solver.steps() % 20 == 0) {
+                if (std::string bad = solver.find_non_finite(); !bad.empty())
+                    throw Error("non-finite " + bad);
+            }
+            progress.update(solver.steps(), solver.time(), static_cast<double>(solver.last_dt()),
+                            owner.particles());
+            if (wall_now() - last_checkpoint > spec.checkpoint_interval) {
+                owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+                last_checkpoint = wall_now();
+            }
+        }
+    } catch (const Interrupted&) {
+        throw;
+    } catch (const Error& e) {
+        std::string detail = e.what();
+        if (std::string bad = solver.find_non_finite(); !bad.empty()) detail = "non-finite " + bad;
+        failure = "the run stopped at step " + std::to_string(solver.steps()) +
+                  ", t = " + config::format_real(solver.time()) + " s: " + detail +
+                  " (outputs up to then are kept; a run that went unstable needs a smaller sph.cfl or dx)";
+    }
+    progress.done();
+    if (!failure.empty()) {
+        owner.finish("failed", failure, wall_now(), steps_at_start, wall_before);
+        throw Error(failure);
+    }
+    fs::remove(opt.out_dir / "checkpoint.h5");
+    return owner.finish("complete", "", wall_now(), steps_at_start, wall_before);
 }
 
 template <int Dim, class Real, class Kernel>
@@ -165,7 +235,8 @@ public:
             solver_.prepare_restart();
             solver_.set_time(ck.time, ck.steps);
             restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
-            log("resuming at step " + std::to_string(ck.steps) + ", t = " + config::format_real(ck.time) + " s");
+            log("resuming at step " + std::to_string(ck.steps) + ", t = " + config::format_real(ck.time) +
+                " s");
         } else {
             solver_.initialise();
             if (spec_.relaxation > 0.0) {
@@ -174,57 +245,10 @@ public:
             }
         }
         if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
-
-        Progress progress(opt_.quiet, spec_.end_time);
-        auto wall_now = [&] { return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-        double last_checkpoint = wall_now();
-        const long steps_at_start = solver_.steps();
-        const double eps = 1e-9 * spec_.output_interval;
-        std::string failure;
-        try {
-            for (;;) {
-                if (solver_.time() >= next_output - eps) {
-                    output(wall_now());
-                    ++outputs_done;
-                    next_output = static_cast<double>(outputs_done) * spec_.output_interval;
-                }
-                if (solver_.time() >= spec_.end_time - eps) break;
-                if (const int sig = g_signal.load()) {
-                    write_checkpoint_now(outputs_done, next_output, wall_now());
-                    finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start, wall_before);
-                    throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
-                                      std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) +
-                                      " s; checkpoint written, continue with --resume");
-                }
-                const double target = std::min(next_output, spec_.end_time);
-                solver_.step(static_cast<Real>(std::max(target - solver_.time(), 1e-30)));
-                if (solver_.steps() % 20 == 0) {
-                    if (std::string bad = solver_.find_non_finite(); !bad.empty()) throw Error("non-finite " + bad);
-                }
-                progress.update(solver_.steps(), solver_.time(), static_cast<double>(solver_.last_dt()),
-                                solver_.fluid().size());
-                if (wall_now() - last_checkpoint > spec_.checkpoint_interval) {
-                    write_checkpoint_now(outputs_done, next_output, wall_now());
-                    last_checkpoint = wall_now();
-                }
-            }
-        } catch (const Interrupted&) {
-            throw;
-        } catch (const Error& e) {
-            std::string detail = e.what();
-            if (std::string bad = solver_.find_non_finite(); !bad.empty()) detail = "non-finite " + bad;
-            failure = "the run stopped at step " + std::to_string(solver_.steps()) + ", t = " +
-                      config::format_real(solver_.time()) + " s: " + detail +
-                      " (outputs up to then are kept; a run that went unstable needs a smaller sph.cfl or dx)";
-        }
-        progress.done();
-        if (!failure.empty()) {
-            finish("failed", failure, wall_now(), steps_at_start, wall_before);
-            throw Error(failure);
-        }
-        fs::remove(opt_.out_dir / "checkpoint.h5");
-        return finish("complete", "", wall_now(), steps_at_start, wall_before);
+        return time_loop(*this, solver_, spec_, opt_, outputs_done, next_output, wall_before, start);
     }
+
+    std::size_t particles() const { return solver_.fluid().size(); }
 
 private:
     void log(const std::string& s) const {
@@ -255,6 +279,7 @@ private:
         return out;
     }
 
+public: // the time loop's callbacks
     void output(double wall) {
         const auto& f = solver_.fluid();
         const auto [ke, vmax] = kinetic_energy_and_max_speed(f);
@@ -263,10 +288,12 @@ private:
                                      static_cast<double>(solver_.last_dt()), ke, vmax, prof.front, wall});
         if (!spec_.probes.empty()) {
             std::vector<double> row{solver_.time()};
-            for (std::size_t k = 0; k + 1 < spec_.probes.size(); k += 2) row.push_back(probe_pressure(spec_.probes[k], spec_.probes[k + 1]));
+            for (std::size_t k = 0; k + 1 < spec_.probes.size(); k += 2)
+                row.push_back(probe_pressure(spec_.probes[k], spec_.probes[k + 1]));
             probes_.rows.push_back(std::move(row));
         }
-        if (writer_) writer_->write(solver_.time(), {snapshot_of(f, true), snapshot_of(solver_.wall(), false)});
+        if (writer_)
+            writer_->write(solver_.time(), {snapshot_of(f, true), snapshot_of(solver_.wall(), false)});
     }
 
     /// Shepard-interpolated fluid pressure at a point (0 where no fluid is within the support).
@@ -277,7 +304,8 @@ private:
         double sw = 0.0, spw = 0.0;
         solver_.fluid_cells().for_each_range(p, [&](std::size_t b, std::size_t e) {
             for (std::size_t j = b; j < e; ++j) {
-                const double dx = px - static_cast<double>(f.x[0][j]), dy = py - static_cast<double>(f.x[1][j]);
+                const double dx = px - static_cast<double>(f.x[0][j]),
+                             dy = py - static_cast<double>(f.x[1][j]);
                 const double w = static_cast<double>(k.W(static_cast<Real>(std::sqrt(dx * dx + dy * dy))));
                 sw += w;
                 spw += w * static_cast<double>(f.p[j]);
@@ -309,7 +337,8 @@ private:
         sum.time = solver_.time();
         sum.wall_time = wall;
         sum.particles = solver_.fluid().size();
-        sum.particle_steps_per_second = particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
+        sum.particle_steps_per_second =
+            particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
         double duration = std::nan("");
         if (profiles_.t.size() >= 2) {
             const ProfileSeries ps = profiles();
@@ -319,13 +348,17 @@ private:
         std::ostringstream js;
         js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
            << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"steps\": " << sum.steps << ",\n"
-           << "  \"time\": " << config::format_real(sum.time) << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
-           << ",\n  \"wall_time\": " << config::format_real(wall) << ",\n  \"fluid_particles\": " << sum.particles
-           << ",\n  \"wall_particles\": " << solver_.wall().size() << ",\n  \"threads\": " << omp_get_max_threads()
+           << "  \"time\": " << config::format_real(sum.time)
+           << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
+           << ",\n  \"wall_time\": " << config::format_real(wall)
+           << ",\n  \"fluid_particles\": " << sum.particles
+           << ",\n  \"wall_particles\": " << solver_.wall().size()
+           << ",\n  \"threads\": " << omp_get_max_threads()
            << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
-           << ",\n  \"collapse_duration\": " << (std::isfinite(duration) ? config::format_real(duration) : "null")
-           << ",\n  \"precision\": \"" << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name
-           << "\",\n  \"version\": \"" << GRANVAL_VERSION << "\"\n}\n";
+           << ",\n  \"collapse_duration\": "
+           << (std::isfinite(duration) ? config::format_real(duration) : "null") << ",\n  \"precision\": \""
+           << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \""
+           << GRANVAL_VERSION << "\"\n}\n";
         write_text_atomic(opt_.out_dir / "run.json", js.str());
         return sum;
     }
@@ -339,7 +372,6 @@ private:
     TimeSeriesTable diagnostics_, probes_;
 };
 
-
 /// The run loop of a granular case, dry (SoilSolver) or submerged (TwoFluidSolver): relaxation behind the
 /// gate, release at t = 0, outputs at fixed simulated-time intervals (profiles of the soil surface,
 /// diagnostics, snapshots with the stress fields; submerged: the pore water's fields, pore-pressure
@@ -352,10 +384,11 @@ class SoilRunner {
 public:
     SoilRunner(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt)
         : cfg_(cfg), spec_(spec), opt_(opt), solver_(spec), profiles_(spec) {
-        diagnostics_.columns = {"step", "t", "dt", "kinetic_energy", "max_speed", "front_x", "max_height", "profile_change"};
+        diagnostics_.columns = {"step",      "t",       "dt",         "kinetic_energy",
+                                "max_speed", "front_x", "max_height", "profile_change"};
         if constexpr (kTwoFluid) {
-            for (const char* c : {"excess_pore_pressure_min", "excess_pore_pressure_max", "excess_pore_pressure_mean",
-                                  "water_fraction_mean", "water_kinetic_energy"})
+            for (const char* c : {"excess_pore_pressure_min", "excess_pore_pressure_max",
+                                  "excess_pore_pressure_mean", "water_fraction_mean", "water_kinetic_energy"})
                 diagnostics_.columns.emplace_back(c);
             probes_.columns = {"t"};
             for (std::size_t k = 0; k + 1 < spec.probes.size(); k += 2)
@@ -373,66 +406,19 @@ public:
             CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
             solver_.restore(ck);
             restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
-            log("resuming at step " + std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) + " s");
+            log("resuming at step " + std::to_string(solver_.steps()) +
+                ", t = " + config::format_real(solver_.time()) + " s");
         } else {
             solver_.initialise();
             if (spec_.relaxation > 0.0) {
-                log("relaxing behind the gate for " + config::format_real(spec_.relaxation) + " s before the release");
+                log("relaxing behind the gate for " + config::format_real(spec_.relaxation) +
+                    " s before the release");
                 solver_.relax(spec_.relaxation);
             }
             solver_.release();
         }
-        auto wall_now = [&] {
-            return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        };
         if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
-        Progress progress(opt_.quiet, spec_.end_time);
-        const long steps_at_start = solver_.steps();
-        const double eps = 1e-9 * spec_.output_interval;
-        double last_checkpoint = wall_now();
-        std::string failure;
-        try {
-            for (;;) {
-                if (solver_.time() >= next_output - eps) {
-                    output(wall_now());
-                    ++outputs_done;
-                    next_output = static_cast<double>(outputs_done) * spec_.output_interval;
-                }
-                if (solver_.time() >= spec_.end_time - eps) break;
-                if (const int sig = g_signal.load()) {
-                    write_checkpoint_now(outputs_done, next_output, wall_now());
-                    finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start, wall_before);
-                    throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
-                                      std::to_string(solver_.steps()) + ", t = " + config::format_real(solver_.time()) +
-                                      " s; checkpoint written, continue with --resume");
-                }
-                const double target = std::min(next_output, spec_.end_time);
-                solver_.step(static_cast<Real>(std::max(target - solver_.time(), 1e-30)));
-                if (solver_.steps() % 20 == 0) {
-                    if (std::string bad = solver_.find_non_finite(); !bad.empty()) throw Error("non-finite " + bad);
-                }
-                progress.update(solver_.steps(), solver_.time(), static_cast<double>(solver_.last_dt()), particles());
-                if (wall_now() - last_checkpoint > spec_.checkpoint_interval) {
-                    write_checkpoint_now(outputs_done, next_output, wall_now());
-                    last_checkpoint = wall_now();
-                }
-            }
-        } catch (const Interrupted&) {
-            throw;
-        } catch (const Error& e) {
-            std::string detail = e.what();
-            if (std::string bad = solver_.find_non_finite(); !bad.empty()) detail = "non-finite " + bad;
-            failure = "the run stopped at step " + std::to_string(solver_.steps()) + ", t = " +
-                      config::format_real(solver_.time()) + " s: " + detail +
-                      " (outputs up to then are kept; a run that went unstable needs a smaller sph.cfl or dx)";
-        }
-        progress.done();
-        if (!failure.empty()) {
-            finish("failed", failure, wall_now(), steps_at_start, wall_before);
-            throw Error(failure);
-        }
-        fs::remove(opt_.out_dir / "checkpoint.h5");
-        return finish("complete", "", wall_now(), steps_at_start, wall_before);
+        return time_loop(*this, solver_, spec_, opt_, outputs_done, next_output, wall_before, start);
     }
 
 private:
@@ -465,7 +451,8 @@ private:
         out.scalars["mean_pressure"] = std::vector<double>(s.p.begin(), s.p.end());
         out.scalars["sqrt_j2"] = std::move(sqrt_j2);
         out.scalars["plastic_strain"] = std::move(ep);
-        out.scalars["solid_fraction"] = std::vector<double>(st.solid_fraction.begin(), st.solid_fraction.end());
+        out.scalars["solid_fraction"] =
+            std::vector<double>(st.solid_fraction.begin(), st.solid_fraction.end());
         out.scalars["stress_xx"] = std::move(sxx);
         out.scalars["stress_yy"] = std::move(syy);
         out.scalars["stress_xy"] = std::move(sxy);
@@ -476,7 +463,8 @@ private:
             std::vector<double> grad(3 * n, 0.0), acc(3 * n, 0.0);
             for (std::size_t i = 0; i < n; ++i)
                 for (int d = 0; d < Dim; ++d) {
-                    grad[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(gp[static_cast<std::size_t>(d)][i]);
+                    grad[3 * i + static_cast<std::size_t>(d)] =
+                        static_cast<double>(gp[static_cast<std::size_t>(d)][i]);
                     acc[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.a[d][i]);
                 }
             out.vectors["pore_pressure_gradient"] = std::move(grad);
@@ -491,18 +479,26 @@ private:
         out.name = w.name;
         out.position.assign(3 * w.size(), 0.0);
         for (std::size_t i = 0; i < w.size(); ++i)
-            for (int d = 0; d < Dim; ++d) out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
+            for (int d = 0; d < Dim; ++d)
+                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
         out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
         return out;
     }
 
+public: // the time loop's callbacks
     void output(double wall) {
         const auto& f = solver_.soil();
         const auto [ke, vmax] = kinetic_energy_and_max_speed(f);
         const SurfaceProfile prof = profiles_.record(spec_, f, solver_.time());
         const double hmax = prof.h.empty() ? 0.0 : *std::max_element(prof.h.begin(), prof.h.end());
-        std::vector<double> row{static_cast<double>(solver_.steps()), solver_.time(),
-                                static_cast<double>(solver_.last_dt()), ke, vmax, prof.front, hmax, std::nan("")};
+        std::vector<double> row{static_cast<double>(solver_.steps()),
+                                solver_.time(),
+                                static_cast<double>(solver_.last_dt()),
+                                ke,
+                                vmax,
+                                prof.front,
+                                hmax,
+                                std::nan("")};
         if constexpr (kTwoFluid) {
             const PorePressureSummary pp = solver_.pore_pressure_summary();
             row.insert(row.end(), {pp.excess_min, pp.excess_max, pp.excess_mean, pp.fluid_fraction_mean,
@@ -517,15 +513,15 @@ private:
         row.push_back(wall);
         diagnostics_.rows.push_back(std::move(row));
         if (writer_) {
-            if constexpr (kTwoFluid) writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot(), water_snapshot()});
-            else writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot()});
+            if constexpr (kTwoFluid)
+                writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot(), water_snapshot()});
+            else
+                writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot()});
         }
     }
 
     /// The pore water: velocity, apparent density, pressure, excess pore pressure, water fraction phi_l.
-    SnapshotSet water_snapshot() const
-        requires kTwoFluid
-    {
+    SnapshotSet water_snapshot() const requires kTwoFluid {
         const auto& w = solver_.water();
         SnapshotSet out;
         out.name = w.name;
@@ -555,8 +551,10 @@ private:
 
     /// Particles that step: the soil, and the water of a submerged case.
     std::size_t particles() const {
-        if constexpr (kTwoFluid) return solver_.soil().size() + solver_.water().size();
-        else return solver_.soil().size();
+        if constexpr (kTwoFluid)
+            return solver_.soil().size() + solver_.water().size();
+        else
+            return solver_.soil().size();
     }
 
     void write_checkpoint_now(std::size_t outputs, double next_output, double wall) {
@@ -584,7 +582,8 @@ private:
             write_profile_series(opt_.out_dir / "profiles.h5", ps);
             const CollapseDuration cd = collapse_duration(ps, copt);
             duration = cd.duration;
-            // The running change measure of the duration into diagnostics (NaN where t + interval is past the end).
+            // The running change measure of the duration into diagnostics (NaN where t + interval is past the
+            // end).
             for (auto& row : diagnostics_.rows)
                 for (std::size_t k = 0; k < cd.t.size(); ++k)
                     if (std::abs(cd.t[k] - row[1]) < 1e-9) row[7] = cd.change[k];
@@ -598,9 +597,12 @@ private:
         std::ostringstream js;
         js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
            << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"phase\": \"soil\",\n"
-           << "  \"submerged\": " << (kTwoFluid ? "true" : "false") << ",\n  \"steps\": " << sum.steps << ",\n"
-           << "  \"time\": " << config::format_real(sum.time) << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
-           << ",\n  \"wall_time\": " << config::format_real(wall) << ",\n  \"soil_particles\": " << sum.particles
+           << "  \"submerged\": " << (kTwoFluid ? "true" : "false") << ",\n  \"steps\": " << sum.steps
+           << ",\n"
+           << "  \"time\": " << config::format_real(sum.time)
+           << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
+           << ",\n  \"wall_time\": " << config::format_real(wall)
+           << ",\n  \"soil_particles\": " << sum.particles
            << ",\n  \"wall_particles\": " << solver_.wall().size() << water_json()
            << ",\n  \"threads\": " << omp_get_max_threads()
            << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
@@ -610,9 +612,9 @@ private:
            << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
            << ",\n  \"final_front\": " << num(front)
            << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)
-           << ",\n  \"final_height\": " << num(hfinal / L0)
-           << ",\n  \"precision\": \"" << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name
-           << "\",\n  \"version\": \"" << GRANVAL_VERSION << "\"\n}\n";
+           << ",\n  \"final_height\": " << num(hfinal / L0) << ",\n  \"precision\": \"" << spec_.precision
+           << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \"" << GRANVAL_VERSION
+           << "\"\n}\n";
         write_text_atomic(opt_.out_dir / "run.json", js.str());
         return sum;
     }
@@ -623,7 +625,8 @@ private:
             std::ostringstream o;
             o << ",\n  \"water_particles\": " << solver_.water().size()
               << ",\n  \"hydraulic_conductivity\": " << config::format_real(spec_.pore.hydraulic_conductivity)
-              << ",\n  \"hydraulic_conductivity_from\": \"" << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
+              << ",\n  \"hydraulic_conductivity_from\": \""
+              << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
               << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed);
             return o.str();
         }
@@ -644,11 +647,13 @@ RunSummary run_with_precision(const config::Config& cfg, const CaseSpec& spec, c
     using Wendland = WendlandC2<2, Real>;
     using Cubic = CubicSpline<2, Real>;
     if (spec.submerged()) {
-        if (spec.kernel == "cubic_spline") return SoilRunner<2, Real, Cubic, TwoFluidSolver<2, Real, Cubic>>(cfg, spec, opt).run();
+        if (spec.kernel == "cubic_spline")
+            return SoilRunner<2, Real, Cubic, TwoFluidSolver<2, Real, Cubic>>(cfg, spec, opt).run();
         return SoilRunner<2, Real, Wendland, TwoFluidSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
     if (spec.soil.present) {
-        if (spec.kernel == "cubic_spline") return SoilRunner<2, Real, Cubic, SoilSolver<2, Real, Cubic>>(cfg, spec, opt).run();
+        if (spec.kernel == "cubic_spline")
+            return SoilRunner<2, Real, Cubic, SoilSolver<2, Real, Cubic>>(cfg, spec, opt).run();
         return SoilRunner<2, Real, Wendland, SoilSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
     if (spec.kernel == "cubic_spline") return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
@@ -662,18 +667,25 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
     const CaseSpec spec = resolve_case(cfg);
     ensure_writable_directory(opt.out_dir);
     if (opt.resume && !fs::exists(opt.out_dir / "checkpoint.h5"))
-        throw Error("--resume: no checkpoint in '" + opt.out_dir.string() + "' (checkpoint.h5 is written on interruption "
+        throw Error("--resume: no checkpoint in '" + opt.out_dir.string() +
+                    "' (checkpoint.h5 is written on interruption "
                     "and every output.checkpoint_interval seconds)");
     if (!opt.resume) {
-        for (const char* stale : {"run.json", "profiles.h5", "diagnostics.csv", "probes.csv", "particles.h5", "particles.xdmf", "checkpoint.h5"})
+        for (const char* stale : {"run.json", "profiles.h5", "diagnostics.csv", "probes.csv", "particles.h5",
+                                  "particles.xdmf", "checkpoint.h5"})
             fs::remove(opt.out_dir / stale);
     }
     write_text_atomic(opt.out_dir / "case.resolved.toml", cfg.to_toml());
     if (spec.threads > 0) omp_set_num_threads(spec.threads);
     if (!opt.quiet)
-        std::cerr << "granval: case '" << spec.name << "': about " << spec.estimated_particles << (spec.submerged() ? " soil and water" : spec.soil.present ? " soil" : " water") << " particles, dx = "
-                  << config::format_real(spec.dx) << " m, "
-                  << (spec.soil.present && !spec.submerged() ? std::string() : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
+        std::cerr << "granval: case '" << spec.name << "': about " << spec.estimated_particles
+                  << (spec.submerged()    ? " soil and water"
+                      : spec.soil.present ? " soil"
+                                          : " water")
+                  << " particles, dx = " << config::format_real(spec.dx) << " m, "
+                  << (spec.soil.present && !spec.submerged()
+                          ? std::string()
+                          : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
                   << omp_get_max_threads() << " threads, " << spec.precision << "\n";
     if (spec.precision == "float") return run_with_precision<float>(cfg, spec, opt);
     return run_with_precision<double>(cfg, spec, opt);
