@@ -1,0 +1,276 @@
+#pragma once
+// The runner of a granular case, dry or submerged. Private to libsph/src.
+#include "run_loop.hpp"
+
+namespace granval::sph::run_detail {
+
+/// The run loop of a granular case, dry (SoilSolver) or submerged (TwoFluidSolver): relaxation behind the
+/// gate, release at t = 0, outputs at fixed simulated-time intervals (profiles of the soil surface,
+/// diagnostics, snapshots with the stress fields; submerged: the pore water's fields, pore-pressure
+/// statistics and probes), run.json with the collapse duration; checkpoints and --resume like water runs.
+template <int Dim, class Real, class Kernel, class Solver>
+class SoilRunner {
+    static constexpr bool kTwoFluid = requires(const Solver& s) { s.water(); };
+
+public:
+    SoilRunner(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt)
+        : cfg_(cfg), spec_(spec), opt_(opt), solver_(spec), profiles_(spec) {
+        diagnostics_.columns = {"step",      "t",       "dt",         "kinetic_energy",
+                                "max_speed", "front_x", "max_height", "profile_change"};
+        if constexpr (kTwoFluid) {
+            for (const char* c : {"excess_pore_pressure_min", "excess_pore_pressure_max",
+                                  "excess_pore_pressure_mean", "water_fraction_mean", "water_kinetic_energy"})
+                diagnostics_.columns.emplace_back(c);
+            probes_.columns = {"t"};
+            for (std::size_t k = 0; k + 1 < spec.probes.size(); k += 2)
+                probes_.columns.push_back("excess_pore_pressure_" + std::to_string(k / 2));
+        }
+        diagnostics_.columns.emplace_back("wall_time");
+    }
+
+    RunSummary run() {
+        const auto start = std::chrono::steady_clock::now();
+        double wall_before = 0.0; // wall time of earlier sessions (resume)
+        std::size_t outputs_done = 0;
+        double next_output = 0.0;
+        if (opt_.resume) {
+            CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
+            solver_.restore(ck);
+            restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
+            log("resuming at step " + std::to_string(solver_.steps()) +
+                ", t = " + config::format_real(solver_.time()) + " s");
+        } else {
+            solver_.initialise();
+            if (spec_.relaxation > 0.0) {
+                log("relaxing behind the gate for " + config::format_real(spec_.relaxation) +
+                    " s before the release");
+                solver_.relax(spec_.relaxation);
+            }
+            solver_.release();
+        }
+        if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
+        return time_loop(*this, solver_, spec_, opt_, outputs_done, next_output, wall_before, start);
+    }
+
+private:
+    void log(const std::string& s) const {
+        if (!opt_.quiet) std::cerr << "granval: " << s << "\n";
+    }
+
+    SnapshotSet soil_snapshot() const {
+        const auto& s = solver_.soil();
+        const auto& st = solver_.state();
+        SnapshotSet out;
+        out.name = s.name;
+        const std::size_t n = s.size();
+        out.position.assign(3 * n, 0.0);
+        std::vector<double> vel(3 * n, 0.0), sqrt_j2(n), ep(n), sxx(n), syy(n), sxy(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int d = 0; d < Dim; ++d) {
+                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.x[d][i]);
+                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.v[d][i]);
+            }
+            sqrt_j2[i] = std::sqrt(static_cast<double>(second_deviatoric_invariant(st.stress[i])));
+            ep[i] = static_cast<double>(st.plastic_strain[i]);
+            sxx[i] = static_cast<double>(st.stress[i].xx);
+            syy[i] = static_cast<double>(st.stress[i].yy);
+            sxy[i] = static_cast<double>(st.stress[i].xy);
+        }
+        out.vectors["velocity"] = std::move(vel);
+        out.scalars["id"] = std::vector<double>(s.id.begin(), s.id.end());
+        out.scalars["density"] = std::vector<double>(s.rho.begin(), s.rho.end());
+        out.scalars["mean_pressure"] = std::vector<double>(s.p.begin(), s.p.end());
+        out.scalars["sqrt_j2"] = std::move(sqrt_j2);
+        out.scalars["plastic_strain"] = std::move(ep);
+        out.scalars["solid_fraction"] =
+            std::vector<double>(st.solid_fraction.begin(), st.solid_fraction.end());
+        out.scalars["stress_xx"] = std::move(sxx);
+        out.scalars["stress_yy"] = std::move(syy);
+        out.scalars["stress_xy"] = std::move(sxy);
+        if constexpr (kTwoFluid) {
+            const auto& pp = solver_.soil_pore_pressure();
+            out.scalars["pore_pressure"] = std::vector<double>(pp.begin(), pp.end());
+            const auto& gp = solver_.soil_pore_pressure_gradient();
+            std::vector<double> grad(3 * n, 0.0), acc(3 * n, 0.0);
+            for (std::size_t i = 0; i < n; ++i)
+                for (int d = 0; d < Dim; ++d) {
+                    grad[3 * i + static_cast<std::size_t>(d)] =
+                        static_cast<double>(gp[static_cast<std::size_t>(d)][i]);
+                    acc[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.a[d][i]);
+                }
+            out.vectors["pore_pressure_gradient"] = std::move(grad);
+            out.vectors["acceleration"] = std::move(acc);
+        }
+        return out;
+    }
+
+    SnapshotSet wall_snapshot() const {
+        const auto& w = solver_.wall();
+        SnapshotSet out;
+        out.name = w.name;
+        out.position.assign(3 * w.size(), 0.0);
+        for (std::size_t i = 0; i < w.size(); ++i)
+            for (int d = 0; d < Dim; ++d)
+                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
+        out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
+        return out;
+    }
+
+public: // the time loop's callbacks
+    void output(double wall) {
+        const auto& f = solver_.soil();
+        const auto [ke, vmax] = kinetic_energy_and_max_speed(f);
+        const SurfaceProfile prof = profiles_.record(spec_, f, solver_.time());
+        const double hmax = prof.h.empty() ? 0.0 : *std::max_element(prof.h.begin(), prof.h.end());
+        std::vector<double> row{static_cast<double>(solver_.steps()),
+                                solver_.time(),
+                                static_cast<double>(solver_.last_dt()),
+                                ke,
+                                vmax,
+                                prof.front,
+                                hmax,
+                                std::nan("")};
+        if constexpr (kTwoFluid) {
+            const PorePressureSummary pp = solver_.pore_pressure_summary();
+            row.insert(row.end(), {pp.excess_min, pp.excess_max, pp.excess_mean, pp.fluid_fraction_mean,
+                                   kinetic_energy_and_max_speed(solver_.water()).first});
+            if (!spec_.probes.empty()) {
+                std::vector<double> prow{solver_.time()};
+                for (std::size_t k = 0; k + 1 < spec_.probes.size(); k += 2)
+                    prow.push_back(solver_.excess_pressure_at(spec_.probes[k], spec_.probes[k + 1]));
+                probes_.rows.push_back(std::move(prow));
+            }
+        }
+        row.push_back(wall);
+        diagnostics_.rows.push_back(std::move(row));
+        if (writer_) {
+            if constexpr (kTwoFluid)
+                writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot(), water_snapshot()});
+            else
+                writer_->write(solver_.time(), {soil_snapshot(), wall_snapshot()});
+        }
+    }
+
+    /// The pore water: velocity, apparent density, pressure, excess pore pressure, water fraction phi_l.
+    SnapshotSet water_snapshot() const requires kTwoFluid {
+        const auto& w = solver_.water();
+        SnapshotSet out;
+        out.name = w.name;
+        const std::size_t n = w.size();
+        out.position.assign(3 * n, 0.0);
+        std::vector<double> vel(3 * n, 0.0), excess(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            for (int d = 0; d < Dim; ++d) {
+                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
+                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.v[d][i]);
+            }
+            excess[i] = static_cast<double>(solver_.excess_pressure(i));
+        }
+        out.vectors["velocity"] = std::move(vel);
+        out.scalars["id"] = std::vector<double>(w.id.begin(), w.id.end());
+        out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
+        out.scalars["pressure"] = std::vector<double>(w.p.begin(), w.p.end());
+        out.scalars["excess_pore_pressure"] = std::move(excess);
+        const auto& phi = solver_.fluid_fraction();
+        out.scalars["water_fraction"] = std::vector<double>(phi.begin(), phi.end());
+        return out;
+    }
+
+    ProfileSeries profiles() const {
+        return profiles_.series(spec_, opt_, "soil", spec_.soil.column_height, spec_.soil.column_length);
+    }
+
+    /// Particles that step: the soil, and the water of a submerged case.
+    std::size_t particles() const {
+        if constexpr (kTwoFluid)
+            return solver_.soil().size() + solver_.water().size();
+        else
+            return solver_.soil().size();
+    }
+
+    void write_checkpoint_now(std::size_t outputs, double next_output, double wall) {
+        CheckpointData<Dim, Real> ck;
+        solver_.save(ck);
+        record_bookkeeping(ck, solver_, outputs, next_output, wall, diagnostics_, probes_, profiles_);
+        write_checkpoint(opt_.out_dir / "checkpoint.h5", ck, cfg_);
+    }
+
+    RunSummary finish(const std::string& status, const std::string& message, double wall, long steps_at_start,
+                      double wall_before) {
+        if (writer_) writer_->finish();
+        RunSummary sum;
+        sum.status = status;
+        sum.steps = solver_.steps();
+        sum.time = solver_.time();
+        sum.wall_time = wall;
+        sum.particles = particles();
+        sum.particle_steps_per_second =
+            particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
+        double duration = std::nan("");
+        CollapseDurationOptions copt;
+        if (profiles_.t.size() >= 2) {
+            const ProfileSeries ps = profiles();
+            write_profile_series(opt_.out_dir / "profiles.h5", ps);
+            const CollapseDuration cd = collapse_duration(ps, copt);
+            duration = cd.duration;
+            // The running change measure of the duration into diagnostics (NaN where t + interval is past the
+            // end).
+            for (auto& row : diagnostics_.rows)
+                for (std::size_t k = 0; k < cd.t.size(); ++k)
+                    if (std::abs(cd.t[k] - row[1]) < 1e-9) row[7] = cd.change[k];
+        }
+        diagnostics_.write_csv(opt_.out_dir / "diagnostics.csv");
+        if (!probes_.rows.empty()) probes_.write_csv(opt_.out_dir / "probes.csv");
+        const double front = profiles_.front.empty() ? std::nan("") : profiles_.front.back();
+        const double hfinal = diagnostics_.rows.empty() ? std::nan("") : diagnostics_.rows.back()[6];
+        const double L0 = spec_.soil.column_length;
+        auto num = [](double v) { return std::isfinite(v) ? config::format_real(v) : std::string("null"); };
+        std::ostringstream js;
+        js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
+           << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"phase\": \"soil\",\n"
+           << "  \"submerged\": " << (kTwoFluid ? "true" : "false") << ",\n  \"steps\": " << sum.steps
+           << ",\n"
+           << "  \"time\": " << config::format_real(sum.time)
+           << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
+           << ",\n  \"wall_time\": " << config::format_real(wall)
+           << ",\n  \"soil_particles\": " << sum.particles
+           << ",\n  \"wall_particles\": " << solver_.wall().size() << water_json()
+           << ",\n  \"threads\": " << omp_get_max_threads()
+           << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
+           << ",\n  \"collapse_duration\": " << num(duration)
+           << ",\n  \"collapse_threshold\": " << config::format_real(copt.threshold)
+           << ",\n  \"collapse_interval\": " << config::format_real(copt.interval)
+           << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
+           << ",\n  \"final_front\": " << num(front)
+           << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)
+           << ",\n  \"final_height\": " << num(hfinal / L0) << ",\n  \"precision\": \"" << spec_.precision
+           << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \"" << GRANVAL_VERSION
+           << "\"\n}\n";
+        write_text_atomic(opt_.out_dir / "run.json", js.str());
+        return sum;
+    }
+
+    /// run.json entries of the pore water (submerged cases).
+    std::string water_json() const {
+        if constexpr (kTwoFluid) {
+            std::ostringstream o;
+            o << ",\n  \"water_particles\": " << solver_.water().size()
+              << ",\n  \"hydraulic_conductivity\": " << config::format_real(spec_.pore.hydraulic_conductivity)
+              << ",\n  \"hydraulic_conductivity_from\": \""
+              << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
+              << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed);
+            return o.str();
+        }
+        return {};
+    }
+
+    const config::Config& cfg_;
+    CaseSpec spec_;
+    RunOptions opt_;
+    Solver solver_;
+    ProfileRecorder<Dim, Real> profiles_;
+    std::optional<SnapshotWriter> writer_;
+    TimeSeriesTable diagnostics_, probes_;
+};
+
+} // namespace granval::sph::run_detail

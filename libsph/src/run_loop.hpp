@@ -1,0 +1,216 @@
+#pragma once
+// The run loop shared by the runners of `granval simulate` (water_runner.hpp, granular_runner.hpp): signal
+// handling, the profile recorder, the checkpoint bookkeeping and the time loop. Private to libsph/src,
+// included by run.cpp only.
+#include "granval/core/atomic_file.hpp"
+#include "granval/core/collapse.hpp"
+#include "granval/core/error.hpp"
+#include "granval/core/profile_series.hpp"
+#include "granval/sph/checkpoint.hpp"
+#include "granval/sph/kernels.hpp"
+#include "granval/sph/output.hpp"
+#include "granval/sph/progress.hpp"
+#include "granval/sph/simulate.hpp"
+#include "granval/sph/soil_solver.hpp"
+#include "granval/sph/surface_profile.hpp"
+#include "granval/sph/two_fluid_solver.hpp"
+#include "granval/sph/water_solver.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <omp.h>
+#include <optional>
+#include <sstream>
+
+namespace granval::sph::run_detail {
+
+namespace fs = std::filesystem;
+
+inline std::atomic<int> g_signal{0};
+extern "C" inline void on_signal(int sig) {
+    g_signal.store(sig);
+}
+
+/// Installs SIGINT/SIGTERM handlers for the lifetime of the run, restores the previous ones after.
+class SignalGuard {
+public:
+    SignalGuard() {
+        g_signal.store(0);
+        old_int_ = std::signal(SIGINT, on_signal);
+        old_term_ = std::signal(SIGTERM, on_signal);
+    }
+    ~SignalGuard() {
+        std::signal(SIGINT, old_int_);
+        std::signal(SIGTERM, old_term_);
+    }
+    SignalGuard(const SignalGuard&) = delete;
+    SignalGuard& operator=(const SignalGuard&) = delete;
+
+private:
+    void (*old_int_)(int);
+    void (*old_term_)(int);
+};
+
+std::string json_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\') o += '\\';
+        if (c == '\n') {
+            o += "\\n";
+            continue;
+        }
+        o += c;
+    }
+    return o;
+}
+
+/// The profile series of a run, one surface profile per output, shared by both runners: the camera's view of
+/// the phase that makes the surface (water, or soil), on the x grid of the case (docs/formats.md).
+template <int Dim, class Real>
+struct ProfileRecorder {
+    std::vector<double> x; ///< m, bin centres
+    std::vector<double> t, front;
+    std::vector<std::vector<double>> h;
+
+    explicit ProfileRecorder(const CaseSpec& spec) : x(profile_grid(spec.tank_length, spec.profile_dx)) {}
+
+    SurfaceProfile record(const CaseSpec& spec, const ParticleSet<Dim, Real>& set, double time) {
+        SurfaceProfile p =
+            surface_profile(set, spec.profile_dx, x.size(), spec.dx, spec.gate_x, +1, 2.0 * spec.dx);
+        t.push_back(time);
+        h.push_back(p.h);
+        front.push_back(p.front);
+        return p;
+    }
+
+    [[nodiscard]] ProfileSeries series(const CaseSpec& spec, const RunOptions& opt, const std::string& phase,
+                                       double column_height, double column_length) const {
+        ProfileSeries s;
+        s.x = x;
+        s.t = t;
+        for (const auto& row : h)
+            s.h.insert(s.h.end(), row.begin(), row.end());
+        s.front = front;
+        s.source = "simulation";
+        s.gate_x = spec.gate_x;
+        s.flow_direction = +1;
+        s.t0 = 0.0;
+        s.column_height = column_height;
+        s.column_length = column_length;
+        s.provenance["case"] = spec.name;
+        s.provenance["case_file"] = opt.case_file;
+        s.provenance["phase"] = phase;
+        s.provenance["dx"] = config::format_real(spec.dx);
+        s.provenance["version"] = GRANVAL_VERSION;
+        s.provenance["definition"] =
+            "h = top of the highest " + phase + " particle (y + dx/2) per bin; docs/formats.md";
+        return s;
+    }
+};
+
+/// The run loop's part of a checkpoint, shared by both runners: clock, output bookkeeping, time series.
+template <class Checkpoint, class Solver, class Recorder>
+void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t outputs, double next_output,
+                        double wall, const TimeSeriesTable& diagnostics, const TimeSeriesTable& probes,
+                        const Recorder& profiles) {
+    ck.time = solver.time();
+    ck.steps = solver.steps();
+    ck.outputs = outputs;
+    ck.next_output = next_output;
+    ck.wall_time = wall;
+    ck.diagnostics = diagnostics.rows;
+    ck.probes = probes.rows;
+    ck.profile_t = profiles.t;
+    ck.profile_h = profiles.h;
+    ck.profile_front = profiles.front;
+}
+
+/// The inverse of record_bookkeeping, on resume.
+template <class Checkpoint, class Recorder>
+void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_output, double& wall,
+                         TimeSeriesTable& diagnostics, TimeSeriesTable& probes, Recorder& profiles) {
+    diagnostics.rows = std::move(ck.diagnostics);
+    probes.rows = std::move(ck.probes);
+    profiles.t = std::move(ck.profile_t);
+    profiles.h = std::move(ck.profile_h);
+    profiles.front = std::move(ck.profile_front);
+    outputs = ck.outputs;
+    next_output = ck.next_output;
+    wall = ck.wall_time;
+}
+
+/// Particle-steps per second of one session of a run.
+inline double particle_steps_rate(long steps, std::size_t particles, double session_wall) {
+    return session_wall > 0 ? static_cast<double>(steps) * static_cast<double>(particles) / session_wall
+                            : 0.0;
+}
+
+/// The time loop both runners share: outputs at fixed simulated-time intervals, checkpoints on Ctrl-C and
+/// every output.checkpoint_interval of wall time, the non-finite check every 20 steps, and a failure that
+/// keeps what was written. `owner` provides output(wall), write_checkpoint_now(outputs, next_output, wall),
+/// finish(status, message, wall, steps_at_start, wall_before) and particles().
+template <class Owner, class Solver>
+RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const RunOptions& opt,
+                     std::size_t outputs_done, double next_output, double wall_before,
+                     std::chrono::steady_clock::time_point start) {
+    using Real = std::decay_t<decltype(solver.last_dt())>;
+    Progress progress(opt.quiet, spec.end_time);
+    auto wall_now = [&] {
+        return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    double last_checkpoint = wall_now();
+    const long steps_at_start = solver.steps();
+    const double eps = 1e-9 * spec.output_interval;
+    std::string failure;
+    try {
+        for (;;) {
+            if (solver.time() >= next_output - eps) {
+                owner.output(wall_now());
+                ++outputs_done;
+                next_output = static_cast<double>(outputs_done) * spec.output_interval;
+            }
+            if (solver.time() >= spec.end_time - eps) break;
+            if (const int sig = g_signal.load()) {
+                owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+                owner.finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start,
+                             wall_before);
+                throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
+                                  std::to_string(solver.steps()) +
+                                  ", t = " + config::format_real(solver.time()) +
+                                  " s; checkpoint written, continue with --resume");
+            }
+            const double target = std::min(next_output, spec.end_time);
+            solver.step(static_cast<Real>(std::max(target - solver.time(), 1e-30)));
+            if (solver.steps() % 20 == 0) {
+                if (std::string bad = solver.find_non_finite(); !bad.empty())
+                    throw Error("non-finite " + bad);
+            }
+            progress.update(solver.steps(), solver.time(), static_cast<double>(solver.last_dt()),
+                            owner.particles());
+            if (wall_now() - last_checkpoint > spec.checkpoint_interval) {
+                owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+                last_checkpoint = wall_now();
+            }
+        }
+    } catch (const Interrupted&) {
+        throw;
+    } catch (const Error& e) {
+        std::string detail = e.what();
+        if (std::string bad = solver.find_non_finite(); !bad.empty()) detail = "non-finite " + bad;
+        failure = "the run stopped at step " + std::to_string(solver.steps()) +
+                  ", t = " + config::format_real(solver.time()) + " s: " + detail +
+                  " (outputs up to then are kept; a run that went unstable needs a smaller sph.cfl or dx)";
+    }
+    progress.done();
+    if (!failure.empty()) {
+        owner.finish("failed", failure, wall_now(), steps_at_start, wall_before);
+        throw Error(failure);
+    }
+    fs::remove(opt.out_dir / "checkpoint.h5");
+    return owner.finish("complete", "", wall_now(), steps_at_start, wall_before);
+}
+
+} // namespace granval::sph::run_detail
