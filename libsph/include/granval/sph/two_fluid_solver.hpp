@@ -92,6 +92,7 @@ public:
           kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
         criteria_.cfl = static_cast<Real>(c.cfl);
         volume0_ = static_cast<Real>(c.dx * c.dx);
+        wall_state_.volume = volume0_;
         grid_ = tank_grid<Dim, Real>(c, kernel_.support());
     }
     TwoFluidSolver(const TwoFluidSolver&) = delete;
@@ -440,39 +441,13 @@ private:
             water_.p[i] = eos_.pressure(rho_t_[i]);
     }
 
-    /// Adami et al. 2012 on the intrinsic density: p_w = (sum p W + g . sum rho~ r W) / sum W, clamped at 0;
-    /// rho~_w from the equation of state; ghost velocities for the viscous terms.
+    /// Adami et al. 2012 on the intrinsic density (wall_boundary.hpp with rho~): p_w from sum p W + g . sum
+    /// rho~ r W, clamped at 0; the walls carry rho~_w from the equation of state, m_w = rho~_w V_w and the
+    /// ghost velocities of the viscous terms.
     void water_wall_state() {
-        const std::size_t nw = wall_.size();
-        wall_rho_t_.resize(nw);
-        for (int d = 0; d < Dim; ++d)
-            ghost_v_[d].resize(nw);
-#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
-        for (std::size_t w = 0; w < nw; ++w) {
-            const Vec<Dim, Real> xw = wall_.position(w);
-            Real sw = 0, sp = 0, srg = 0, svx = 0, svy = 0;
-            water_cells_.for_each_range(xw, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xw[0] - water_.x[0][j], dy = xw[1] - water_.x[1][j];
-                    const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy));
-                    sw += wk;
-                    sp += wk * water_.p[j];
-                    srg += wk * rho_t_[j] * (gravity_[0] * dx + gravity_[1] * dy);
-                    svx += wk * water_.v[0][j];
-                    svy += wk * water_.v[1][j];
-                }
-            });
-            if (sw > Real(0)) {
-                wall_.p[w] = std::max(Real(0), (sp + srg) / sw);
-                const Real vx = svx / sw, vy = svy / sw;
-                ghost_v_[0][w] = no_slip_ ? -vx : vx;
-                ghost_v_[1][w] = no_slip_ ? -vy : vy;
-            } else {
-                wall_.p[w] = 0;
-                ghost_v_[0][w] = ghost_v_[1][w] = 0;
-            }
-            wall_rho_t_[w] = eos_.density(wall_.p[w]);
-        }
+        extrapolate_wall_state(kernel_, eos_, gravity_,
+                               no_slip_ ? WallCondition::NoSlip : WallCondition::FreeSlip, wall_, wall_state_,
+                               water_, water_cells_, rho_t_.data());
     }
 
     /// Pore pressure and its gradient at every soil particle (linear least-squares fit of the water and wall
@@ -553,20 +528,17 @@ private:
             P_[i] = water_.p[i] * inv_[i] * inv_[i];
             mt_[i] = rho_t_[i] * volume_[i];
         }
-        wP_.resize(nw);
-        winv_.resize(nw);
-        wmt_.resize(nw);
-        for (std::size_t w = 0; w < nw; ++w) {
-            winv_[w] = Real(1) / wall_rho_t_[w];
-            wP_[w] = wall_.p[w] * winv_[w] * winv_[w];
-            wmt_[w] = wall_rho_t_[w] * volume0_;
-        }
+        wall_q_.update(wall_);
         const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
                                             water_.v[1].data(), P_.data(),          inv_.data(),
                                             mt_.data()};
-        const detail::PairSource<Real> wsrc{wall_.x[0].data(),  wall_.x[1].data(), ghost_v_[0].data(),
-                                            ghost_v_[1].data(), wP_.data(),        winv_.data(),
-                                            wmt_.data()};
+        const detail::PairSource<Real> wsrc{wall_.x[0].data(),
+                                            wall_.x[1].data(),
+                                            wall_state_.ghost_v[0].data(),
+                                            wall_state_.ghost_v[1].data(),
+                                            wall_q_.p_over_rho2.data(),
+                                            wall_q_.inv_rho.data(),
+                                            wall_.m.data()};
         momentum_rate(kernel_, wcsph_, gravity_, fsrc, n, water_cells_, wsrc, nw, wall_cells_,
                       water_.a[0].data(), water_.a[1].data());
     }
@@ -652,9 +624,10 @@ private:
     CellGrid<Dim, Real> grid_;
     Set water_, wall_;
     CellList<Dim, Real> water_cells_, wall_cells_;
-    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_, wall_rho_t_;
-    std::vector<Real> P_, inv_, mt_, wP_, winv_, wmt_, diffusion_, wall_volume_;
-    std::array<std::vector<Real>, Dim> ghost_v_;
+    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_;
+    std::vector<Real> P_, inv_, mt_, diffusion_, wall_volume_;
+    WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
+    PairQuotients<Real> wall_q_;
     std::vector<Real> soil_p_;
     std::vector<std::size_t> pair_start_, pair_water_; ///< drag pairs of the step (exchange_drag)
     std::array<std::vector<Real>, Dim> pair_impulse_, water_dv_;

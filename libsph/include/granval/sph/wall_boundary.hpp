@@ -22,12 +22,19 @@ struct WallState {
     Real volume = 0;                            ///< m^Dim, volume of one wall particle
 };
 
+/// `density`: the fluid density that carries the pressure gradient in the body-force term, one per fluid
+/// particle; nullptr = fluid.rho. The two-fluid pore water passes its intrinsic density rho~ = rho / phi_l,
+/// so the walls then carry rho~_w and m_w = rho~_w V_w.
 template <int Dim, class Real, class Kernel>
-void extrapolate_wall_state(const Kernel& kernel, const TaitEquationOfState<Real>& eos, const Vec<Dim, Real>& gravity,
-                            WallCondition condition, ParticleSet<Dim, Real>& wall, WallState<Dim, Real>& state,
-                            const ParticleSet<Dim, Real>& fluid, const CellList<Dim, Real>& fluid_cells) {
+void extrapolate_wall_state(const Kernel& kernel, const TaitEquationOfState<Real>& eos,
+                            const Vec<Dim, Real>& gravity, WallCondition condition,
+                            ParticleSet<Dim, Real>& wall, WallState<Dim, Real>& state,
+                            const ParticleSet<Dim, Real>& fluid, const CellList<Dim, Real>& fluid_cells,
+                            const Real* density = nullptr) {
+    const Real* rho_f = density ? density : fluid.rho.data();
     const std::size_t nw = wall.size();
-    for (int d = 0; d < Dim; ++d) state.ghost_v[d].resize(nw);
+    for (int d = 0; d < Dim; ++d)
+        state.ghost_v[d].resize(nw);
     const Real support2 = kernel.support() * kernel.support();
     const Real rho0 = eos.reference_density;
 #pragma omp parallel for schedule(static) if (nw > kParallelPairThreshold)
@@ -38,14 +45,16 @@ void extrapolate_wall_state(const Kernel& kernel, const TaitEquationOfState<Real
         fluid_cells.for_each_range(xw, [&](std::size_t b, std::size_t e) {
             for (std::size_t j = b; j < e; ++j) {
                 Vec<Dim, Real> r;
-                for (int d = 0; d < Dim; ++d) r[d] = xw[d] - fluid.x[d][j];
+                for (int d = 0; d < Dim; ++d)
+                    r[d] = xw[d] - fluid.x[d][j];
                 const Real r2 = norm2(r);
                 if (r2 >= support2) continue;
                 const Real wk = kernel.W(std::sqrt(r2));
                 sum_w += wk;
                 sum_pw += fluid.p[j] * wk;
-                sum_rho_r_g += fluid.rho[j] * dot(gravity, r) * wk;
-                for (int d = 0; d < Dim; ++d) sum_v[d] += fluid.v[d][j] * wk;
+                sum_rho_r_g += rho_f[j] * dot(gravity, r) * wk;
+                for (int d = 0; d < Dim; ++d)
+                    sum_v[d] += fluid.v[d][j] * wk;
             }
         });
         if (sum_w > Real(0)) {
@@ -63,7 +72,8 @@ void extrapolate_wall_state(const Kernel& kernel, const TaitEquationOfState<Real
             wall.p[w] = 0;
             wall.rho[w] = rho0;
             wall.m[w] = rho0 * state.volume;
-            for (int d = 0; d < Dim; ++d) state.ghost_v[d][w] = wall.v[d][w];
+            for (int d = 0; d < Dim; ++d)
+                state.ghost_v[d][w] = wall.v[d][w];
         }
     }
 }
