@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 namespace granval::sph {
 
@@ -27,7 +28,8 @@ struct KickDriftKick {
             Real* v = s.v[d].data();
             const Real* a = s.a[d].data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-            for (std::size_t i = 0; i < n; ++i) v[i] += dt_kick * a[i];
+            for (std::size_t i = 0; i < n; ++i)
+                v[i] += dt_kick * a[i];
         }
     }
 
@@ -38,7 +40,8 @@ struct KickDriftKick {
             Real* x = s.x[d].data();
             const Real* v = s.v[d].data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-            for (std::size_t i = 0; i < n; ++i) x[i] += dt * v[i];
+            for (std::size_t i = 0; i < n; ++i)
+                x[i] += dt * v[i];
         }
     }
 
@@ -48,25 +51,31 @@ struct KickDriftKick {
         Real* rho = s.rho.data();
         const Real* drho = s.drho.data();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) rho[i] += dt * drho[i];
+        for (std::size_t i = 0; i < n; ++i)
+            rho[i] += dt * drho[i];
     }
 };
 
 /// Damped settling (dynamic relaxation) from t = -duration to t = 0: `step(max_dt)` advances the solver (and
-/// `time`) and returns the step taken; after each step the velocities of `set` are multiplied by exp(-dt / tau),
-/// tau = duration / 20; at the end they are zeroed and the clock reads 0.
+/// `time`) and returns the step taken; after each step the velocities of every set in `sets` are multiplied
+/// by exp(-dt / tau), tau = duration / 20; at the end they are zeroed and the clock reads 0.
 template <int Dim, class Real, class Step>
-void damped_relaxation(double duration, double& time, ParticleSet<Dim, Real>& set, Step&& step) {
+void damped_relaxation(double duration, double& time, std::initializer_list<ParticleSet<Dim, Real>*> sets,
+                       Step&& step) {
     if (!(duration > 0.0)) return;
     time = -duration;
     const double tau = duration / 20.0;
     while (time < -1e-12 * duration) {
         const Real dt = step(static_cast<Real>(-time));
         const Real damp = static_cast<Real>(std::exp(-static_cast<double>(dt) / tau));
-        for (int d = 0; d < Dim; ++d)
-            for (Real& v : set.v[d]) v *= damp;
+        for (ParticleSet<Dim, Real>* set : sets)
+            for (int d = 0; d < Dim; ++d)
+                for (Real& v : set->v[d])
+                    v *= damp;
     }
-    for (int d = 0; d < Dim; ++d) std::fill(set.v[d].begin(), set.v[d].end(), Real(0));
+    for (ParticleSet<Dim, Real>* set : sets)
+        for (int d = 0; d < Dim; ++d)
+            std::fill(set->v[d].begin(), set->v[d].end(), Real(0));
     time = 0.0;
 }
 

@@ -43,8 +43,8 @@ namespace granval::sph {
 /// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
 /// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
-/// Wall-extrapolation loops (tens of candidates per wall particle, most walls with none) and the stress update
-/// (a few hundred flops per particle) are worth two threads from about a thousand particles.
+/// Wall-extrapolation loops (tens of candidates per wall particle, most walls with none) and the stress
+/// update (a few hundred flops per particle) are worth two threads from about a thousand particles.
 inline constexpr std::size_t kWallParallelThreshold = 1024;
 
 /// Per-particle soil state that travels with the particles when the set is reordered.
@@ -215,12 +215,16 @@ public:
     /// zeroed at t = 0), as WaterSolver::relax.
     void relax(double duration) {
         if (!(duration > 0.0)) return;
-        damped_relaxation(duration, time_, soil_, [this](Real max_dt) { return step(max_dt); });
-        for (Real& e : state_.plastic_strain)
-            e = 0;
+        damped_relaxation(duration, time_, {&soil_}, [this](Real max_dt) { return step(max_dt); });
+        reset_history();
+    }
+
+    /// Plastic strain back to 0 and the solid fraction to the initial packing: what the settling before the
+    /// release did to them is not part of the collapse.
+    void reset_history() {
+        std::fill(state_.plastic_strain.begin(), state_.plastic_strain.end(), Real(0));
         std::fill(state_.solid_fraction.begin(), state_.solid_fraction.end(),
                   static_cast<Real>(case_.soil.solid_fraction));
-        time_ = 0.0;
     }
 
     /// Elastic CFL (P-wave speed) and force criteria.

@@ -127,24 +127,9 @@ public:
     /// velocity.
     void relax(double duration) {
         if (!(duration > 0.0)) return;
-        time_ = -duration;
-        const double tau = duration / 20.0;
-        while (time_ < -1e-12 * duration) {
-            const Real dt = step(static_cast<Real>(-time_));
-            const Real damp = static_cast<Real>(std::exp(-static_cast<double>(dt) / tau));
-            for (Set* s : {&soil_.soil(), &water_})
-                for (int d = 0; d < Dim; ++d)
-                    for (Real& v : s->v[d])
-                        v *= damp;
-        }
-        for (Set* s : {&soil_.soil(), &water_})
-            for (int d = 0; d < Dim; ++d)
-                std::fill(s->v[d].begin(), s->v[d].end(), Real(0));
-        for (Real& e : soil_.state().plastic_strain)
-            e = 0;
-        std::fill(soil_.state().solid_fraction.begin(), soil_.state().solid_fraction.end(),
-                  static_cast<Real>(case_.soil.solid_fraction));
-        time_ = 0.0;
+        damped_relaxation(duration, time_, {&soil_.soil(), &water_},
+                          [this](Real max_dt) { return step(max_dt); });
+        soil_.reset_history();
     }
 
     /// Advances by one step of at most max_dt; returns the step taken.

@@ -88,7 +88,7 @@ public:
     /// The steps taken are counted.
     void relax(double duration) {
         if (!(duration > 0.0)) return;
-        damped_relaxation(duration, time_, fluid_, [this](Real max_dt) { return step(max_dt); });
+        damped_relaxation(duration, time_, {&fluid_}, [this](Real max_dt) { return step(max_dt); });
         time_ = 0.0;
     }
 
