@@ -60,61 +60,32 @@ private:
     SnapshotSet soil_snapshot() const {
         const auto& s = solver_.soil();
         const auto& st = solver_.state();
-        SnapshotSet out;
-        out.name = s.name;
+        SnapshotSet out = snapshot_base(s, true);
         const std::size_t n = s.size();
-        out.position.assign(3 * n, 0.0);
-        std::vector<double> vel(3 * n, 0.0), sqrt_j2(n), ep(n), sxx(n), syy(n), sxy(n);
+        std::vector<double> sqrt_j2(n), sxx(n), syy(n), sxy(n);
         for (std::size_t i = 0; i < n; ++i) {
-            for (int d = 0; d < Dim; ++d) {
-                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.x[d][i]);
-                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.v[d][i]);
-            }
             sqrt_j2[i] = std::sqrt(static_cast<double>(second_deviatoric_invariant(st.stress[i])));
-            ep[i] = static_cast<double>(st.plastic_strain[i]);
             sxx[i] = static_cast<double>(st.stress[i].xx);
             syy[i] = static_cast<double>(st.stress[i].yy);
             sxy[i] = static_cast<double>(st.stress[i].xy);
         }
-        out.vectors["velocity"] = std::move(vel);
-        out.scalars["id"] = std::vector<double>(s.id.begin(), s.id.end());
-        out.scalars["density"] = std::vector<double>(s.rho.begin(), s.rho.end());
-        out.scalars["mean_pressure"] = std::vector<double>(s.p.begin(), s.p.end());
+        out.scalars["mean_pressure"] = snapshot_scalars(s.p);
         out.scalars["sqrt_j2"] = std::move(sqrt_j2);
-        out.scalars["plastic_strain"] = std::move(ep);
-        out.scalars["solid_fraction"] =
-            std::vector<double>(st.solid_fraction.begin(), st.solid_fraction.end());
+        out.scalars["plastic_strain"] = snapshot_scalars(st.plastic_strain);
+        out.scalars["solid_fraction"] = snapshot_scalars(st.solid_fraction);
         out.scalars["stress_xx"] = std::move(sxx);
         out.scalars["stress_yy"] = std::move(syy);
         out.scalars["stress_xy"] = std::move(sxy);
         if constexpr (kTwoFluid) {
-            const auto& pp = solver_.soil_pore_pressure();
-            out.scalars["pore_pressure"] = std::vector<double>(pp.begin(), pp.end());
-            const auto& gp = solver_.soil_pore_pressure_gradient();
-            std::vector<double> grad(3 * n, 0.0), acc(3 * n, 0.0);
-            for (std::size_t i = 0; i < n; ++i)
-                for (int d = 0; d < Dim; ++d) {
-                    grad[3 * i + static_cast<std::size_t>(d)] =
-                        static_cast<double>(gp[static_cast<std::size_t>(d)][i]);
-                    acc[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.a[d][i]);
-                }
-            out.vectors["pore_pressure_gradient"] = std::move(grad);
-            out.vectors["acceleration"] = std::move(acc);
+            out.scalars["pore_pressure"] = snapshot_scalars(solver_.soil_pore_pressure());
+            out.vectors["pore_pressure_gradient"] =
+                snapshot_vectors<Dim, Real>(solver_.soil_pore_pressure_gradient(), n);
+            out.vectors["acceleration"] = snapshot_vectors<Dim, Real>(s.a, n);
         }
         return out;
     }
 
-    SnapshotSet wall_snapshot() const {
-        const auto& w = solver_.wall();
-        SnapshotSet out;
-        out.name = w.name;
-        out.position.assign(3 * w.size(), 0.0);
-        for (std::size_t i = 0; i < w.size(); ++i)
-            for (int d = 0; d < Dim; ++d)
-                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
-        out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
-        return out;
-    }
+    SnapshotSet wall_snapshot() const { return snapshot_base(solver_.wall(), false); }
 
 public: // the time loop's callbacks
     void output(double wall) {
@@ -154,25 +125,13 @@ public: // the time loop's callbacks
     /// The pore water: velocity, apparent density, pressure, excess pore pressure, water fraction phi_l.
     SnapshotSet water_snapshot() const requires kTwoFluid {
         const auto& w = solver_.water();
-        SnapshotSet out;
-        out.name = w.name;
-        const std::size_t n = w.size();
-        out.position.assign(3 * n, 0.0);
-        std::vector<double> vel(3 * n, 0.0), excess(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            for (int d = 0; d < Dim; ++d) {
-                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.x[d][i]);
-                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(w.v[d][i]);
-            }
+        SnapshotSet out = snapshot_base(w, true);
+        std::vector<double> excess(w.size());
+        for (std::size_t i = 0; i < w.size(); ++i)
             excess[i] = static_cast<double>(solver_.excess_pressure(i));
-        }
-        out.vectors["velocity"] = std::move(vel);
-        out.scalars["id"] = std::vector<double>(w.id.begin(), w.id.end());
-        out.scalars["density"] = std::vector<double>(w.rho.begin(), w.rho.end());
-        out.scalars["pressure"] = std::vector<double>(w.p.begin(), w.p.end());
+        out.scalars["pressure"] = snapshot_scalars(w.p);
         out.scalars["excess_pore_pressure"] = std::move(excess);
-        const auto& phi = solver_.fluid_fraction();
-        out.scalars["water_fraction"] = std::vector<double>(phi.begin(), phi.end());
+        out.scalars["water_fraction"] = snapshot_scalars(solver_.fluid_fraction());
         return out;
     }
 

@@ -111,6 +111,37 @@ struct ProfileRecorder {
     }
 };
 
+/// A per-particle vector field (Dim arrays) as the [N, 3] array of a snapshot (z = 0 in 2D).
+template <int Dim, class Real>
+std::vector<double> snapshot_vectors(const std::array<std::vector<Real>, Dim>& field, std::size_t n) {
+    std::vector<double> out(3 * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        for (int d = 0; d < Dim; ++d)
+            out[3 * i + static_cast<std::size_t>(d)] =
+                static_cast<double>(field[static_cast<std::size_t>(d)][i]);
+    return out;
+}
+
+/// A per-particle scalar field as a snapshot array.
+template <class T>
+std::vector<double> snapshot_scalars(const std::vector<T>& field) {
+    return std::vector<double>(field.begin(), field.end());
+}
+
+/// The part of every set's snapshot: its name, positions and density; `moving` sets add velocity and id.
+template <int Dim, class Real>
+SnapshotSet snapshot_base(const ParticleSet<Dim, Real>& s, bool moving) {
+    SnapshotSet out;
+    out.name = s.name;
+    out.position = snapshot_vectors<Dim, Real>(s.x, s.size());
+    out.scalars["density"] = snapshot_scalars(s.rho);
+    if (moving) {
+        out.vectors["velocity"] = snapshot_vectors<Dim, Real>(s.v, s.size());
+        out.scalars["id"] = snapshot_scalars(s.id);
+    }
+    return out;
+}
+
 /// The run loop's part of a checkpoint, shared by both runners: clock, output bookkeeping, time series.
 template <class Checkpoint, class Solver, class Recorder>
 void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t outputs, double next_output,

@@ -49,24 +49,9 @@ private:
     /// Fields of one set for a snapshot; moving sets carry velocity and acceleration, fixed walls only their
     /// pressure and density (what the fluid feels).
     SnapshotSet snapshot_of(const ParticleSet<Dim, Real>& s, bool moving) const {
-        SnapshotSet out;
-        out.name = s.name;
-        const std::size_t n = s.size();
-        out.position.assign(3 * n, 0.0);
-        std::vector<double> vel(3 * n, 0.0), acc(3 * n, 0.0);
-        for (std::size_t i = 0; i < n; ++i)
-            for (int d = 0; d < Dim; ++d) {
-                out.position[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.x[d][i]);
-                vel[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.v[d][i]);
-                acc[3 * i + static_cast<std::size_t>(d)] = static_cast<double>(s.a[d][i]);
-            }
-        if (moving) {
-            out.vectors["velocity"] = std::move(vel);
-            out.vectors["acceleration"] = std::move(acc);
-            out.scalars["id"] = std::vector<double>(s.id.begin(), s.id.end());
-        }
-        out.scalars["density"] = std::vector<double>(s.rho.begin(), s.rho.end());
-        out.scalars["pressure"] = std::vector<double>(s.p.begin(), s.p.end());
+        SnapshotSet out = snapshot_base(s, moving);
+        if (moving) out.vectors["acceleration"] = snapshot_vectors<Dim, Real>(s.a, s.size());
+        out.scalars["pressure"] = snapshot_scalars(s.p);
         return out;
     }
 
