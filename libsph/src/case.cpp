@@ -70,6 +70,11 @@ const config::Schema& case_schema() {
                       "K3 (phi - phi_eq), phi evolving with the shear (Wang et al. 2017 Eqs. 8-11, docs/models.md); "
                       "EXPERIMENTAL in dry runs: phi_s = 0.62 blew up, 0.60 ran farther than fixed (docs/validation.md)",
                .default_value = std::string("fixed"), .choices = {"fixed", "critical_state"}});
+        s.add({.key = "soil.plastic_potential", .kind = Kind::Choice,
+               .doc = "slope beta of the plastic potential H = sqrt(J2) + beta I1: eq3 = 3 sin psi (Eq. 3 as printed; the "
+                      "skeleton then dilates 18 sin psi times the shear rate of Eq. 8); eq8 = tan(psi) / 6 (dilates at "
+                      "Eq. 8's rate, tan psi times that shear rate; docs/models.md)",
+               .default_value = std::string("eq8"), .choices = {"eq8", "eq3"}});
         s.add({.key = "soil.equilibrium_solid_fraction", .kind = Kind::Real, .unit = "-",
                .doc = "critical-state solid fraction phi_eq (Table I: 0.58)", .default_value = 0.58, .min = 0.0, .max = 1.0,
                .min_exclusive = true, .max_exclusive = true});
@@ -214,6 +219,7 @@ CaseSpec resolve_case(const config::Config& c) {
     so.wall_condition = c.string("soil.wall_condition");
     so.basal_friction = c.real("soil.basal_friction");
     so.dilatancy_model = c.string("soil.dilatancy_model");
+    so.plastic_potential = c.string("soil.plastic_potential");
     so.equilibrium_solid_fraction = c.real("soil.equilibrium_solid_fraction");
     so.k3 = c.real("soil.k3");
     s.gate.present = so.present && c.boolean("gate.present");

@@ -97,7 +97,8 @@ TYPED_TEST(Dilatancy, PlugsIntoDruckerPragerDenseHardensLooseSoftens) {
     // from the dilatancy model each step, phi_s from Eq. (8): the dense packing dilates plastically, so at
     // fixed volume its pressure and strength rise; the loose one compacts, loses pressure and strength. Both
     // tend to phi_eq. This is the skeleton half of the paper's pore-pressure feedback. (Stiff and undrained,
-    // the loose skeleton liquefies to the apex, p = 0, and the dense one climbs to about 2.5 MPa.)
+    // the loose skeleton liquefies to the apex, p = 0; the dense one climbed to about 2.5 MPa with Eq. (3)'s
+    // potential as printed, much less with the default eq8 potential, which dilates 18 times less.)
     using Real = TypeParam;
     const auto soil = DruckerPrager<Real>::from(
         {.youngs_modulus = Real(150e6), .poisson_ratio = Real(0.3), .friction_angle_deg = Real(25)});

@@ -127,7 +127,8 @@ TYPED_TEST(DruckerPragerTest, RigidRotationKeepsInvariantsAndTurnsTheStress) {
 
 TYPED_TEST(DruckerPragerTest, PositiveDilatancyDilatesZeroDoesNot) {
     using Real = TypeParam;
-    const auto m = table_one<Real>();
+    auto m = table_one<Real>();
+    m.potential = PlasticPotential::eq3; // the volume rate below is Eq. (3)'s as printed
     const Real p = Real(1e4), dt = Real(1e-5), shear = Real(1);
     const auto L = gradient<Real>(0, shear, shear, 0); // loads the on-cone shear stress further
     for (const Real psi_deg : {Real(0), Real(10)}) {
@@ -154,9 +155,37 @@ TYPED_TEST(DruckerPragerTest, PositiveDilatancyDilatesZeroDoesNot) {
     }
 }
 
+TYPED_TEST(DruckerPragerTest, PlasticPotentialSetsTheDilationPerUnitShear) {
+    // Plastic volume strain over the shear strain of Eq. (8) (sqrt(J2) of the plastic strain increment):
+    // 18 sin(psi) for Eq. (3) as printed, tan(psi) for the eq8 potential, for dilation and compaction alike;
+    // both land on the cone.
+    using Real = TypeParam;
+    const Real p = Real(1e4), dt = Real(1e-5);
+    const auto L = gradient<Real>(0, 1, 1, 0);
+    for (const PlasticPotential form : {PlasticPotential::eq3, PlasticPotential::eq8}) {
+        auto m = table_one<Real>();
+        m.potential = form;
+        for (const Real psi_deg : {Real(4.58), Real(-6.84)}) {
+            const FlowAngles<Real> a{m.friction_angle + radians(psi_deg), radians(psi_deg)};
+            const StressUpdate<Real> r = m.update(on_cone(m, p, a.friction), L, dt, a);
+            ASSERT_GT(r.plastic_multiplier, Real(0));
+            const Real expected = form == PlasticPotential::eq3 ? Real(18) * std::sin(a.dilatancy)
+                                                                 : std::tan(a.dilatancy);
+            EXPECT_NEAR(r.plastic_volumetric_strain / r.plastic_shear_strain, expected,
+                        Real(2e-3) * std::abs(expected))
+                << "psi = " << psi_deg << " deg";
+            EXPECT_NEAR(std::sqrt(second_deviatoric_invariant(r.stress)), m.yield_strength(r.stress, a.friction),
+                        eps<Real>(64) * p);
+        }
+    }
+    EXPECT_EQ(plastic_potential_from("eq8"), PlasticPotential::eq8);
+    EXPECT_ERROR_NAMES(plastic_potential_from("bui"), "soil.plastic_potential");
+}
+
 TYPED_TEST(DruckerPragerTest, NegativeDilatancyCompactsAndAnUndefinedFlowRuleFallsBackToScaling) {
     using Real = TypeParam;
-    const auto m = table_one<Real>();
+    auto m = table_one<Real>();
+    m.potential = PlasticPotential::eq3; // Eq. (3) as printed: its corrector breaks down below -7.18 deg
     const Real p = Real(1e4), dt = Real(1e-5);
     const auto L = gradient<Real>(0, 1, 1, 0);
     // Loose packing of Table I under the dilatancy model: theta + psi = 18.16 deg, psi = -6.84 deg.
@@ -177,6 +206,14 @@ TYPED_TEST(DruckerPragerTest, NegativeDilatancyCompactsAndAnUndefinedFlowRuleFal
     EXPECT_NEAR(std::sqrt(second_deviatoric_invariant(x.stress)),
                 m.yield_strength(x.stress, extreme.friction), eps<Real>(64) * p);
     EXPECT_NEAR(mean_pressure(x.stress), p, eps<Real>(64) * p);
+    // The eq8 potential keeps a positive denominator there: the corrector compacts and lands on the cone.
+    m.potential = PlasticPotential::eq8;
+    ASSERT_GT(m.plastic_modulus(extreme), Real(0));
+    const StressUpdate<Real> y = m.update(on_cone(m, p, extreme.friction), L, dt, extreme);
+    EXPECT_GT(y.plastic_multiplier, Real(0));
+    EXPECT_LT(y.plastic_volumetric_strain, Real(0));
+    EXPECT_NEAR(std::sqrt(second_deviatoric_invariant(y.stress)),
+                m.yield_strength(y.stress, extreme.friction), eps<Real>(64) * p);
 }
 
 TYPED_TEST(DruckerPragerTest, CohesionlessSoilCarriesNoTension) {

@@ -28,6 +28,7 @@ struct SoilSpec {
     std::string wall_condition = "no_slip";
     double basal_friction = 0; ///< deg, 0 = none
     std::string dilatancy_model = "fixed"; ///< "fixed" or "critical_state"
+    std::string plastic_potential = "eq8"; ///< "eq3" (Eq. 3 as printed) or "eq8" (dilates at Eq. 8's rate)
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;
 };
 

@@ -83,7 +83,7 @@ public:
           model_(DruckerPrager<Real>::from(
               {static_cast<Real>(c.soil.youngs_modulus), static_cast<Real>(c.soil.poisson_ratio),
                static_cast<Real>(c.soil.friction_angle), static_cast<Real>(c.soil.dilatancy_angle),
-               static_cast<Real>(c.soil.cohesion)})),
+               static_cast<Real>(c.soil.cohesion), plastic_potential_from(c.soil.plastic_potential)})),
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
           buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),

@@ -15,6 +15,16 @@
 // implicitly (Delta lambda = f_trial / (27 alpha K sin psi + G), which is Eq. (6) times dt for a state on the
 // cone, and exact for this linear cone), then Bui et al. 2008's tension cracking and radial scaling. For
 // integrators that want a rate, stress_rate() is Eq. (4) with Eq. (6) literally.
+//
+// The plastic potential is H = sqrt(J2) + beta I1 with one of two slopes beta (PlasticPotential):
+//   eq3: beta = 3 sin(psi), Eq. (3) as printed. Its plastic volume rate is 9 sin(psi) lambda_dot while the
+//        shear rate of Eq. (8), sqrt(J2) of the plastic strain rate, is lambda_dot / 2: the skeleton dilates
+//        18 sin(psi) times its shear rate, 18 times what Eq. (8) gives the packing for the same psi.
+//   eq8: beta = tan(psi) / 6, so that the plastic volume rate is tan(psi) times that shear rate: the skeleton
+//        dilates (psi > 0) or compacts (psi < 0) at exactly the rate of Eq. (8), and the packing the pore
+//        water sees (the soil particles' density) follows the same law as the state phi_s of Eqs. (8)-(10).
+// The consistency condition of f with H gives Eq. (6) with denominator 9 alpha K beta + G (= 27 alpha K sin psi
+// + G for eq3) and the corrector -lambda (3 K beta 1 + G s / sqrt(J2)).
 #include "granval/sph/models/flow_angles.hpp"
 #include "granval/sph/models/stress.hpp"
 #include "granval/sph/models/validation.hpp"
@@ -54,6 +64,19 @@ struct Regularised {
     bool scaled = false;  ///< the deviator was scaled radially back onto the cone
 };
 
+/// Slope of the plastic potential H = sqrt(J2) + beta I1 (see the file comment).
+enum class PlasticPotential {
+    eq3, ///< beta = 3 sin(psi), Eq. (3) as printed
+    eq8, ///< beta = tan(psi) / 6: plastic dilation at the rate of Eq. (8)
+};
+
+/// "eq3" or "eq8" as the case file writes them (soil.plastic_potential).
+[[nodiscard]] inline PlasticPotential plastic_potential_from(const std::string& name) {
+    if (name == "eq3") return PlasticPotential::eq3;
+    if (name == "eq8") return PlasticPotential::eq8;
+    throw Error("soil.plastic_potential = \"" + name + "\" is not one of: eq3, eq8");
+}
+
 template <class Real>
 struct DruckerPrager {
     using Tensor = SymTensor<2, Real>;
@@ -63,6 +86,7 @@ struct DruckerPrager {
     Real friction_angle;  ///< theta, rad (Table I: 25 deg)
     Real dilatancy_angle; ///< psi, rad, used when no dilatancy model supplies one per particle
     Real cohesion;        ///< c, Pa (Table I: 0)
+    PlasticPotential potential = PlasticPotential::eq8;
 
     /// Case-file values, angles in degrees as the case file gives them.
     struct Input {
@@ -71,12 +95,13 @@ struct DruckerPrager {
         Real friction_angle_deg;
         Real dilatancy_angle_deg{};
         Real cohesion{};
+        PlasticPotential potential = PlasticPotential::eq8;
     };
 
     /// Converts degrees to radians and validates (granval::Error naming the key).
     [[nodiscard]] static DruckerPrager from(const Input& in) {
         const DruckerPrager m{in.youngs_modulus, in.poisson_ratio, radians(in.friction_angle_deg),
-                              radians(in.dilatancy_angle_deg), in.cohesion};
+                              radians(in.dilatancy_angle_deg), in.cohesion, in.potential};
         m.validate();
         return m;
     }
@@ -109,6 +134,15 @@ struct DruckerPrager {
 
     [[nodiscard]] constexpr FlowAngles<Real> angles() const { return {friction_angle, dilatancy_angle}; }
 
+    /// beta of H = sqrt(J2) + beta I1 for dilatancy angle psi (rad): 3 sin psi (eq3) or tan psi / 6 (eq8).
+    [[nodiscard]] Real potential_slope(Real psi) const {
+        return potential == PlasticPotential::eq3 ? Real(3) * std::sin(psi) : std::tan(psi) / Real(6);
+    }
+    /// Eq. (6)'s denominator: the fall of f per unit plastic multiplier, 9 alpha K beta + G.
+    [[nodiscard]] Real plastic_modulus(FlowAngles<Real> a) const {
+        return Real(9) * yield_slope(a.friction) * bulk_modulus() * potential_slope(a.dilatancy) + shear_modulus();
+    }
+
     /// Eq. (2) / Eq. (11): alpha = tan(theta) / sqrt(9 + 12 tan^2 theta), written as
     /// sin(theta) / sqrt(9 + 3 sin^2 theta) (same value, finite at 90 deg). The angle is clamped to
     /// [0, 90] deg: theta + psi from the dilatancy model can leave that range for extreme packings, and a
@@ -140,7 +174,7 @@ struct DruckerPrager {
                Tensor::isotropic(bulk_modulus() * first_invariant(eps));
     }
 
-    /// Eq. (6): lambda_dot = (3 alpha K e_kk + (G / sqrt(J2)) s:e) / (27 alpha K sin psi + G), for a state on
+    /// Eq. (6): lambda_dot = (3 alpha K e_kk + (G / sqrt(J2)) s:e) / (9 alpha K beta + G), for a state on
     /// (or outside) the cone and loading; 0 inside, unloading, at or beyond the apex (regularise() handles
     /// those), or where the denominator is not
     /// positive (strong compaction, psi << 0: the flow-rule corrector is undefined; radial scaling remains).
@@ -152,7 +186,7 @@ struct DruckerPrager {
         const Real tol = Real(64) * std::numeric_limits<Real>::epsilon() * (std::abs(strength) + sqrt_J2);
         if (!(J2 > 0) || strength < 0 || sqrt_J2 - strength < -tol) return Real(0);
         const Real alpha = yield_slope(a.friction), K = bulk_modulus(), G = shear_modulus();
-        const Real denominator = Real(27) * alpha * K * std::sin(a.dilatancy) + G;
+        const Real denominator = plastic_modulus(a);
         if (!(denominator > 0)) return Real(0);
         const Real numerator = Real(3) * alpha * K * first_invariant(eps_dot) +
                                G / sqrt_J2 * double_contraction(deviator(sigma), eps_dot);
@@ -168,7 +202,7 @@ struct DruckerPrager {
         const Real lambda_dot = plastic_multiplier_rate(sigma, eps_dot, a);
         if (lambda_dot > 0) {
             const Real sqrt_J2 = std::sqrt(second_deviatoric_invariant(sigma));
-            rate -= lambda_dot * (Tensor::isotropic(Real(9) * bulk_modulus() * std::sin(a.dilatancy)) +
+            rate -= lambda_dot * (Tensor::isotropic(Real(3) * bulk_modulus() * potential_slope(a.dilatancy)) +
                                   shear_modulus() / sqrt_J2 * deviator(sigma));
         }
         return rate;
@@ -203,15 +237,15 @@ struct DruckerPrager {
         StressUpdate<Real> out{trial};
         const Real sqrt_J2 = std::sqrt(second_deviatoric_invariant(trial));
         const Real strength = yield_strength(trial, a.friction);
-        const Real sin_psi = std::sin(a.dilatancy);
-        const Real denominator = Real(27) * yield_slope(a.friction) * K * sin_psi + G; // Eq. (6)
+        const Real beta = potential_slope(a.dilatancy);
+        const Real denominator = plastic_modulus(a); // Eq. (6)
         if (strength >= 0 && sqrt_J2 > strength && denominator > 0) {
-            // Plastic corrector of Eq. (4): -Delta lambda [9 K sin(psi) 1 + G / sqrt(J2) s]; along it f falls
-            // by (27 alpha K sin psi + G) per unit Delta lambda, so this Delta lambda lands on the cone.
+            // Plastic corrector of Eq. (4): -Delta lambda [3 K beta 1 + G / sqrt(J2) s]; along it f falls
+            // by (9 alpha K beta + G) per unit Delta lambda, so this Delta lambda lands on the cone.
             const Real dlambda = (sqrt_J2 - strength) / denominator;
             const Real keep = std::max(Real(1) - G * dlambda / sqrt_J2, Real(0));
             out.stress = (trial - deviator(trial)) + keep * deviator(trial) -
-                         Tensor::isotropic(Real(9) * K * sin_psi * dlambda);
+                         Tensor::isotropic(Real(3) * K * beta * dlambda);
             out.plastic_multiplier = dlambda;
         }
         const Regularised<Real> reg = regularise(out.stress, a.friction); // Bui et al. 2008
