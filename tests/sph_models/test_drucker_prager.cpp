@@ -169,13 +169,13 @@ TYPED_TEST(DruckerPragerTest, PlasticPotentialSetsTheDilationPerUnitShear) {
             const FlowAngles<Real> a{m.friction_angle + radians(psi_deg), radians(psi_deg)};
             const StressUpdate<Real> r = m.update(on_cone(m, p, a.friction), L, dt, a);
             ASSERT_GT(r.plastic_multiplier, Real(0));
-            const Real expected = form == PlasticPotential::eq3 ? Real(18) * std::sin(a.dilatancy)
-                                                                 : std::tan(a.dilatancy);
+            const Real expected =
+                form == PlasticPotential::eq3 ? Real(18) * std::sin(a.dilatancy) : std::tan(a.dilatancy);
             EXPECT_NEAR(r.plastic_volumetric_strain / r.plastic_shear_strain, expected,
                         Real(2e-3) * std::abs(expected))
                 << "psi = " << psi_deg << " deg";
-            EXPECT_NEAR(std::sqrt(second_deviatoric_invariant(r.stress)), m.yield_strength(r.stress, a.friction),
-                        eps<Real>(64) * p);
+            EXPECT_NEAR(std::sqrt(second_deviatoric_invariant(r.stress)),
+                        m.yield_strength(r.stress, a.friction), eps<Real>(64) * p);
         }
     }
     EXPECT_EQ(plastic_potential_from("eq8"), PlasticPotential::eq8);

@@ -23,7 +23,8 @@
 //   eq8: beta = tan(psi) / 6, so that the plastic volume rate is tan(psi) times that shear rate: the skeleton
 //        dilates (psi > 0) or compacts (psi < 0) at exactly the rate of Eq. (8), and the packing the pore
 //        water sees (the soil particles' density) follows the same law as the state phi_s of Eqs. (8)-(10).
-// The consistency condition of f with H gives Eq. (6) with denominator 9 alpha K beta + G (= 27 alpha K sin psi
+// The consistency condition of f with H gives Eq. (6) with denominator 9 alpha K beta + G (= 27 alpha K sin
+// psi
 // + G for eq3) and the corrector -lambda (3 K beta 1 + G s / sqrt(J2)).
 #include "granval/sph/models/flow_angles.hpp"
 #include "granval/sph/models/stress.hpp"
@@ -100,8 +101,12 @@ struct DruckerPrager {
 
     /// Converts degrees to radians and validates (granval::Error naming the key).
     [[nodiscard]] static DruckerPrager from(const Input& in) {
-        const DruckerPrager m{in.youngs_modulus, in.poisson_ratio, radians(in.friction_angle_deg),
-                              radians(in.dilatancy_angle_deg), in.cohesion, in.potential};
+        const DruckerPrager m{in.youngs_modulus,
+                              in.poisson_ratio,
+                              radians(in.friction_angle_deg),
+                              radians(in.dilatancy_angle_deg),
+                              in.cohesion,
+                              in.potential};
         m.validate();
         return m;
     }
@@ -140,7 +145,8 @@ struct DruckerPrager {
     }
     /// Eq. (6)'s denominator: the fall of f per unit plastic multiplier, 9 alpha K beta + G.
     [[nodiscard]] Real plastic_modulus(FlowAngles<Real> a) const {
-        return Real(9) * yield_slope(a.friction) * bulk_modulus() * potential_slope(a.dilatancy) + shear_modulus();
+        return Real(9) * yield_slope(a.friction) * bulk_modulus() * potential_slope(a.dilatancy) +
+               shear_modulus();
     }
 
     /// Eq. (2) / Eq. (11): alpha = tan(theta) / sqrt(9 + 12 tan^2 theta), written as
