@@ -68,7 +68,8 @@ const config::Schema& case_schema() {
         s.add({.key = "soil.dilatancy_model", .kind = Kind::Choice,
                .doc = "fixed: soil.dilatancy_angle throughout; critical_state: psi from the solid fraction, tan psi = "
                       "K3 (phi - phi_eq), phi evolving with the shear (Wang et al. 2017 Eqs. 8-11, docs/models.md); "
-                      "EXPERIMENTAL in dry runs: phi_s = 0.62 blew up, 0.60 ran farther than fixed (docs/validation.md)",
+                      "dry runs with the eq8 potential: loose and dense alike at dx = 5 mm, the dense one 23 % farther at "
+                      "dx = 4 mm, E = 150 MPa (docs/validation.md)",
                .default_value = std::string("fixed"), .choices = {"fixed", "critical_state"}});
         s.add({.key = "soil.plastic_potential", .kind = Kind::Choice,
                .doc = "slope beta of the plastic potential H = sqrt(J2) + beta I1: eq3 = 3 sin psi (Eq. 3 as printed; the "

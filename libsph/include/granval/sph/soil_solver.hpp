@@ -15,14 +15,8 @@
 //   artificial stress  R_i: in the principal axes R'_k = -eps sigma'_k / rho_i^2 where sigma'_k > 0
 //                      (tension), 0 otherwise; f_ij = W(r_ij)/W(dx), n = 4 (Gray, Monaghan & Swift 2001,
 //                      Comput. Methods Appl. Mech. Eng. 190, 6641, Eqs. 4.12-4.16; Bui et al. 2008 Eq. 40)
-// Walls carry the Shepard-extrapolated soil stress with the body-force term added to the normal components
-// (the stress form of Adami et al. 2012, Eq. 27: sigma_w = (sum_s sigma_s W - 1 sum_s rho_s g.r_ws W)/sum W;
-// with the external acceleration of the pore fluid added to g when submerged: the skeleton then carries
-// the buoyant weight and any seepage force),
-// the fixed mass rho_s,bulk dx^2, and a ghost velocity: no-slip 2 v_w - v~, free-slip the mirror of v~
-// in the wall normal (tangential kept, normal reversed) with the wall shear stress mirrored (-sigma_xy).
-// A basal Coulomb friction angle phi_b makes the floor free-slip with its shear stress capped at
-// tan(phi_b) |sigma_yy| (an approximation of a frictional base; docs/validation.md).
+// Walls (soil_wall_boundary.hpp) carry the extrapolated soil stress, the fixed mass rho_s,bulk dx^2 and a
+// ghost velocity (no-slip, free-slip, or a frictional floor).
 #include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
@@ -30,6 +24,7 @@
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/setup.hpp"
+#include "granval/sph/soil_wall_boundary.hpp"
 #include "granval/sph/time_step.hpp"
 
 #include <algorithm>
@@ -43,9 +38,6 @@ namespace granval::sph {
 /// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
 /// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
-/// Wall-extrapolation loops (tens of candidates per wall particle, most walls with none) and the stress
-/// update (a few hundred flops per particle) are worth two threads from about a thousand particles.
-inline constexpr std::size_t kWallParallelThreshold = 1024;
 
 /// Per-particle soil state that travels with the particles when the set is reordered.
 template <class Real>
@@ -401,74 +393,10 @@ private:
             }
     }
 
-    /// Wall normal pointing into the tank (floor, left, right wall, gate facing -x).
-    [[nodiscard]] Vec<Dim, Real> wall_normal(std::size_t w) const {
-        if (wall_.id[w] >= gate_id0_) return {{Real(-1), Real(0)}};
-        const Real x = wall_.x[0][w], y = wall_.x[1][w];
-        if (y < 0) return {{Real(0), Real(1)}};
-        if (x < 0) return {{Real(1), Real(0)}};
-        return {{Real(-1), Real(0)}};
-    }
-
     void extrapolate_wall_state() {
-        const std::size_t nw = wall_.size();
-        wall_stress_.assign(nw, Tensor{});
-        for (int d = 0; d < Dim; ++d)
-            ghost_v_[d].resize(nw);
-        const Real support2 = kernel_.support() * kernel_.support();
-#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
-        for (std::size_t w = 0; w < nw; ++w) {
-            const Vec<Dim, Real> xw = wall_.position(w);
-            Real sum_w = 0, sum_rg = 0;
-            Tensor sum_s{};
-            Vec<Dim, Real> sum_v{};
-            soil_cells_.for_each_range(xw, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    Vec<Dim, Real> r;
-                    for (int d = 0; d < Dim; ++d)
-                        r[d] = xw[d] - soil_.x[d][j];
-                    const Real r2 = norm2(r);
-                    if (r2 >= support2) continue;
-                    const Real wk = kernel_.W(std::sqrt(r2));
-                    sum_w += wk;
-                    sum_s += wk * state_.stress[j];
-                    // body force per unit volume: rho_s (g + the pore fluid's interaction acceleration)
-                    Vec<Dim, Real> body = gravity_;
-                    if (!external_a_[0].empty())
-                        for (int d = 0; d < Dim; ++d)
-                            body[d] += external_a_[d][j];
-                    sum_rg += soil_.rho[j] * dot(body, r) * wk;
-                    for (int d = 0; d < Dim; ++d)
-                        sum_v[d] += soil_.v[d][j] * wk;
-                }
-            });
-            Vec<Dim, Real> vt{};
-            Tensor sw{};
-            if (sum_w > Real(0)) {
-                sw = (Real(1) / sum_w) * (sum_s - Tensor::isotropic(sum_rg));
-                for (int d = 0; d < Dim; ++d)
-                    vt[d] = sum_v[d] / sum_w;
-            }
-            const Vec<Dim, Real> n = wall_normal(w);
-            const bool floor = n[1] > Real(0.5) && wall_.id[w] < gate_id0_;
-            const bool frictional_floor = floor && basal_tan_ > Real(0);
-            Vec<Dim, Real> vw = wall_.position(w);
-            for (int d = 0; d < Dim; ++d)
-                vw[d] = wall_.v[d][w];
-            if (free_slip_ || frictional_floor) {
-                // Mirror of the soil's velocity in the wall plane (moving with the wall's normal speed).
-                const Real vn = dot(vt, n), wn = dot(vw, n);
-                for (int d = 0; d < Dim; ++d)
-                    ghost_v_[d][w] = vt[d] - Real(2) * (vn - wn) * n[d];
-                sw.xy = frictional_floor
-                            ? std::clamp(sw.xy, -basal_tan_ * std::abs(sw.yy), basal_tan_ * std::abs(sw.yy))
-                            : -sw.xy;
-            } else {
-                for (int d = 0; d < Dim; ++d)
-                    ghost_v_[d][w] = Real(2) * vw[d] - vt[d];
-            }
-            wall_stress_[w] = sw;
-        }
+        extrapolate_soil_wall_state<Dim, Real>(
+            kernel_, wall_, soil_, soil_cells_, state_.stress, gravity_, external_a_,
+            SoilWallCondition<Real>{free_slip_, basal_tan_, gate_id0_}, wall_stress_, ghost_v_);
     }
 
     void velocity_gradient_and_density_rate() {
