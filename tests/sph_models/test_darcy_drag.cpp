@@ -5,6 +5,8 @@
 #include "model_test_util.hpp"
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 using namespace granval::sph;
 using granval::sph::test::eps;
@@ -82,6 +84,27 @@ TYPED_TEST(Drag, ExactRelaxationConservesMomentumAndReproducesTheExponential) {
     const auto once = relax_relative_velocity(vs, vl, Real(rho_s), Real(rho_l), Cd, Real(1e-5));
     EXPECT_NEAR(s[0], vs[0] + once.solid_velocity_change[0], eps<Real>(256));
     EXPECT_NEAR(l[1], vl[1] + once.fluid_velocity_change[1], eps<Real>(256));
+}
+
+TYPED_TEST(Drag, RelaxedFractionSeriesMatchesExpm1ToTwoUlp) {
+    using Real = TypeParam;
+    // Reference -expm1(-x) in long double (x87 extended on x86-64, at least double elsewhere), rounded once.
+    auto reference = [](Real x) { return static_cast<Real>(-std::expm1(-static_cast<long double>(x))); };
+    std::vector<Real> xs{Real(0),     std::numeric_limits<Real>::denorm_min(),
+                         Real(1e-30), Real(1e-12),
+                         Real(1e-6),  kRelaxedSeriesBound<Real>};
+    for (int i = 1; i < 20000; ++i) // dense over (0, bound]: the benchmark case has x ~ 1e-2, glycerine ~ 0.3
+        xs.push_back(kRelaxedSeriesBound<Real> * Real(i) / Real(20000));
+    for (const Real x : xs) {
+        const Real series = relaxed_fraction_series(x), ref = reference(x);
+        EXPECT_NEAR(series, ref, eps<Real>(2) * ref) << "x = " << x;
+        EXPECT_EQ(relaxed_fraction(x), series);
+    }
+    // Above the bound the library expm1, continuous at the switch to round-off; always in [0, 1].
+    for (const Real x : {Real(0.5001), Real(1), Real(30), Real(1e30)}) {
+        EXPECT_NEAR(relaxed_fraction(x), reference(x), eps<Real>(2) * reference(x)) << "x = " << x;
+        EXPECT_LE(relaxed_fraction(x), Real(1));
+    }
 }
 
 TYPED_TEST(Drag, HugeStepEndsAtTheMixtureVelocity) {

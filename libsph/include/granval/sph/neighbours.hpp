@@ -103,6 +103,14 @@ public:
         }
     }
 
+    /// The grid of the last build().
+    [[nodiscard]] const CellGrid<Dim, Real>& grid() const { return *grid_; }
+    /// First particle of cell row y (cells are row-major, y in [0, extent(1)]): the particles of rows
+    /// [y0, y1) are [row_begin(y0), row_begin(y1)).
+    [[nodiscard]] std::size_t row_begin(std::int64_t y) const {
+        return static_cast<std::size_t>(start_[static_cast<std::size_t>(y * grid_->extent(0))]);
+    }
+
 private:
     void permute(ParticleSet<Dim, Real>& set) {
         set.for_each_field([&](auto& field) {

@@ -38,7 +38,8 @@
 //   walls       Adami et al. 2012 on intrinsic densities (p_w from sum p W + g . sum rho~ r W), V_w = dx^2.
 // Soil: SoilSolver with the effective stress initialised from the buoyant weight, and the buoyancy
 //   -grad p / rho~_s (models/buoyancy.hpp: exact for linear pressure fields) as its external acceleration.
-// Drag (models/darcy_drag.hpp): every overlapping soil-water pair (k, j) exchanges over dt the momentum
+// Drag (models/darcy_drag.hpp; the pair pass in pairwise_drag.hpp): every overlapping soil-water pair
+//   (k, j) exchanges over dt the momentum
 //   J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),  m* = rho_s rho_l / (rho_s + rho_l),
 //   1/tau = C_d (1/rho_s + 1/rho_l), C_d = phi_l,k^2 rho~_j g / k (Eq. 14, phi_l,k = 1 - rho_k/rho~_s the
 //   porosity of the pack at the grains): +J to the soil particle, -J to
@@ -52,6 +53,7 @@
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/pairwise_drag.hpp"
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/tait.hpp"
@@ -528,70 +530,12 @@ private:
                       water_.a[0].data(), water_.a[1].data());
     }
 
-    /// The momentum soil particle k receives from water particle j over dt (header comment); computed by the
-    /// same expression from both sides, so the two loops below exchange exactly opposite momenta.
-    [[nodiscard]] Vec<Dim, Real> drag_impulse(std::size_t k, std::size_t j, Real dt, Real g) const {
-        const Set& s = soil_.soil();
-        const Real dx = s.x[0][k] - water_.x[0][j], dy = s.x[1][k] - water_.x[1][j];
-        const Real w = soil_volume_[k] * volume_[j] * kernel_.W(std::sqrt(dx * dx + dy * dy));
-        if (!(w > Real(0))) return {};
-        // Eq. (14) with the porosity of the pack where the grains are (the soil particle's packing): a grain
-        // at the column's surface drags the clear water next to it as a grain of the pack, not with the
-        // phi_l = 1 of that water, which would make the drag largest outside the pack.
-        const Real cd = drag_.coefficient(Real(1) - s.rho[k] / grain_density_, rho_t_[j], g);
-        const DragExchange<Dim, Real> ex =
-            relax_relative_velocity(velocity(s, k), velocity(water_, j), s.rho[k], water_.rho[j], cd, dt);
-        return ex.momentum_to_solid * w;
-    }
-
-    [[nodiscard]] static Vec<Dim, Real> velocity(const Set& s, std::size_t i) {
-        Vec<Dim, Real> v;
-        for (int d = 0; d < Dim; ++d)
-            v[d] = s.v[d][i];
-        return v;
-    }
-
-    /// Darcy drag over dt: Jacobi over the pairs (all impulses from the velocities before the step), each
-    /// pair's impulse computed once and applied to both particles, so the exchange is exactly antisymmetric.
-    /// The soil particles run in parallel and keep their pairs' impulses; the water's share is added
-    /// serially in a fixed order (deterministic for any thread count).
+    /// Darcy drag over dt (pairwise_drag.hpp): every overlapping soil-water pair exchanges its exactly
+    /// relaxed impulse, computed once from the velocities before the step.
     void exchange_drag(Real dt) {
-        Set& s = soil_.soil();
-        const std::size_t ns = s.size(), n = water_.size();
-        const Real g = static_cast<Real>(case_.gravity);
-        pair_start_.assign(ns + 1, 0);
-        // Candidate counts bound each soil particle's pairs: slots [pair_start_[k], pair_start_[k+1]).
-        for (std::size_t k = 0; k < ns; ++k) {
-            std::size_t count = 0;
-            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) { count += e - b; });
-            pair_start_[k + 1] = pair_start_[k] + count;
-        }
-        pair_water_.resize(pair_start_[ns]);
-        for (int d = 0; d < Dim; ++d)
-            pair_impulse_[d].resize(pair_start_[ns]);
-#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
-        for (std::size_t k = 0; k < ns; ++k) {
-            std::size_t slot = pair_start_[k];
-            Vec<Dim, Real> J{};
-            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j, ++slot) {
-                    const Vec<Dim, Real> Jkj = drag_impulse(k, j, dt, g);
-                    pair_water_[slot] = j;
-                    for (int d = 0; d < Dim; ++d)
-                        pair_impulse_[d][slot] = Jkj[d];
-                    J += Jkj;
-                }
-            });
-            for (int d = 0; d < Dim; ++d)
-                s.v[d][k] += J[d] / s.m[k];
-        }
-        for (int d = 0; d < Dim; ++d) {
-            water_dv_[d].assign(n, Real(0));
-            for (std::size_t q = 0; q < pair_water_.size(); ++q)
-                water_dv_[d][pair_water_[q]] -= pair_impulse_[d][q];
-            for (std::size_t j = 0; j < n; ++j)
-                water_.v[d][j] += water_dv_[d][j] / water_.m[j];
-        }
+        exchange_pairwise_drag(kernel_, drag_, grain_density_, static_cast<Real>(case_.gravity), dt,
+                               soil_.soil(), soil_volume_.data(), soil_.cells(), water_, volume_.data(),
+                               rho_t_.data(), water_cells_, drag_scratch_);
     }
 
     CaseSpec case_;
@@ -614,8 +558,7 @@ private:
     WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
     PairQuotients<Real> wall_q_;
     std::vector<Real> soil_p_;
-    std::vector<std::size_t> pair_start_, pair_water_; ///< drag pairs of the step (exchange_drag)
-    std::array<std::vector<Real>, Dim> pair_impulse_, water_dv_;
+    PairwiseDragScratch<Real> drag_scratch_;
     std::array<std::vector<Real>, Dim> soil_grad_p_;
     std::vector<Real> phi_by_id_; ///< filtered phi_l of every water particle, by id (water ids are 0..n-1)
     double phi_time_ = 0.0;

@@ -56,6 +56,32 @@ template <class Real>
     return Real(1) / (drag_coefficient * (Real(1) / solid_density + Real(1) / fluid_density));
 }
 
+/// Below this argument relaxed_fraction() sums its series instead of calling expm1.
+template <class Real>
+inline constexpr Real kRelaxedSeriesBound = Real(0.5);
+
+/// 1 - exp(-x) for 0 <= x <= kRelaxedSeriesBound: the Taylor series x - x^2/2! + x^3/3! - ... in nested
+/// (Horner) form, x (1 - x/2 (1 - x/3 (1 - ... (1 - x/n)))), with n terms so that the first one left out,
+/// x^(n+1)/(n+1)!, is below a quarter of an ulp of the sum at x = 0.5 (the series alternates, so that
+/// bounds the truncation): n = 9 in float, 15 in double. Each level multiplies the rounding error of the
+/// levels inside it by x/k <= 1/4, so the result is within 2 ulp of -expm1(-x) (tests/sph_models), and it
+/// holds no library call: a pair loop vectorises over it (pairwise_drag.hpp).
+template <class Real>
+[[nodiscard]] constexpr Real relaxed_fraction_series(Real x) {
+    constexpr int terms = sizeof(Real) <= 4 ? 9 : 15;
+    Real t = Real(1);
+    for (int k = terms; k >= 2; --k)
+        t = Real(1) - x * (Real(1) / Real(k)) * t;
+    return x * t;
+}
+
+/// 1 - exp(-x) = -expm1(-x) for x >= 0: the fraction of the relative velocity the drag removes over a step
+/// dt = x tau. In [0, 1] for every x >= 0, so the exchange never overshoots.
+template <class Real>
+[[nodiscard]] Real relaxed_fraction(Real x) {
+    return x <= kRelaxedSeriesBound<Real> ? relaxed_fraction_series(x) : -std::expm1(-x);
+}
+
 /// The drag step of one solid/fluid pair: velocity changes of each phase and the momentum given to the solid.
 template <int Dim, class Real>
 struct DragExchange {
@@ -76,7 +102,7 @@ template <int Dim, class Real>
 relax_relative_velocity(const Vec<Dim, Real>& solid_velocity, const Vec<Dim, Real>& fluid_velocity,
                         Real solid_density, Real fluid_density, Real drag_coefficient, Real dt) {
     const Real relaxed =
-        -std::expm1(-dt / drag_relaxation_time(solid_density, fluid_density, drag_coefficient));
+        relaxed_fraction(dt / drag_relaxation_time(solid_density, fluid_density, drag_coefficient));
     const Real reduced_density = solid_density * fluid_density / (solid_density + fluid_density);
     const Vec<Dim, Real> J = (reduced_density * relaxed) * (fluid_velocity - solid_velocity);
     return {J * (Real(1) / solid_density), J * (Real(-1) / fluid_density), J};

@@ -1,0 +1,163 @@
+#pragma once
+// The Darcy part of the interaction force of Wang, Wang, Peng & Meng 2017, Phys. Fluids 29, 103307, Eq. (13),
+// f_s = ... + C_d (v_l - v_s), f_l = -f_s, with C_d of Eq. (14), as a pairwise exactly relaxed exchange
+// between soil particles k and water particles j over one step dt (two_fluid_solver.hpp, docs/models.md):
+//     J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),   m* = 1 / (1/rho_k + 1/rho_j),
+//     dt/tau_kj = dt C_d (1/rho_k + 1/rho_j),   C_d = phi_l,k^2 rho~_j g / k,   phi_l,k = 1 - rho_k / rho~_s
+// (rho partial densities, rho~ intrinsic; models/darcy_drag.hpp). Acts on: soil particles (+J_kj) and water
+// particles (-J_kj); from: each other. Jacobi over the pairs: every impulse from the velocities before the
+// step, each computed once and applied to both particles, so momentum is conserved to round-off and no
+// velocity leaves the interval spanned before the step.
+//
+// Parallel and deterministic for any thread count: the soil is sorted by cell row, and bands of 2 reach
+// rows (a contiguous range of soil particles each) are coloured even and odd. The water candidates of a
+// band lie in its rows and `reach` rows either side, so two bands of one colour never share a water
+// particle: the bands of a colour run in parallel, each band serially in index order, and every water
+// particle receives its impulses in the same order (even band first, then odd; within a band by soil
+// index) whatever the number of threads.
+#include "granval/sph/models/darcy_drag.hpp"
+#include "granval/sph/neighbours.hpp"
+#include "granval/sph/soil_solver.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace granval::sph {
+
+/// Per-step work arrays of exchange_pairwise_drag (kept between steps to avoid reallocating).
+template <class Real>
+struct PairwiseDragScratch {
+    std::array<std::vector<Real>, 2> water_dv; ///< momentum received by each water particle (per volume)
+    std::vector<Real> water_inv_rho;           ///< 1 / rho_j
+};
+
+namespace detail {
+
+/// The soil particle of one row of drag pairs.
+template <class Real>
+struct DragSoilParticle {
+    Real x, y, vx, vy;
+    Real inv_rho; ///< 1 / rho_k
+    Real volume;  ///< V_k
+    Real rate;    ///< dt g phi_l,k^2 / k, so that dt / tau_kj = rate rho~_j (1/rho_k + 1/rho_j)
+};
+
+/// The water arrays the pairs read.
+template <class Real>
+struct DragWaterArrays {
+    const Real *x, *y, *vx, *vy, *inv_rho, *volume, *intrinsic_density;
+};
+
+/// The pairs of soil particle k with water candidates [b, e): adds -J_kj to dv of each j and returns sum_j
+/// J_kj. Series: every dt/tau_kj of the range is known to be <= kRelaxedSeriesBound, so the relaxed
+/// fraction is the library-free series and the loop vectorises; otherwise relaxed_fraction() per pair.
+template <bool Series, class Real, class Kernel>
+inline Vec<2, Real> drag_range(const Kernel& kernel, const DragSoilParticle<Real> k,
+                               const DragWaterArrays<Real> w, std::size_t b, std::size_t e, Real* dvx,
+                               Real* dvy) {
+    const Real *const wx = w.x, *const wy = w.y, *const wvx = w.vx, *const wvy = w.vy;
+    const Real *const winv = w.inv_rho, *const wvol = w.volume, *const wrt = w.intrinsic_density;
+    Real sx = 0, sy = 0;
+#pragma omp simd reduction(+ : sx, sy)
+    for (std::size_t j = b; j < e; ++j) {
+        const Real dx = k.x - wx[j], dy = k.y - wy[j];
+        const Real weight = k.volume * wvol[j] * kernel.W(std::sqrt(dx * dx + dy * dy));
+        const Real S = k.inv_rho + winv[j]; // 1 / m*
+        const Real x = k.rate * wrt[j] * S; // dt / tau_kj
+        const Real f = Series ? relaxed_fraction_series(x) : relaxed_fraction(x);
+        const Real c = weight > Real(0) ? weight * f / S : Real(0);
+        const Real jx = c * (wvx[j] - k.vx), jy = c * (wvy[j] - k.vy);
+        sx += jx;
+        sy += jy;
+        dvx[j] -= jx;
+        dvy[j] -= jy;
+    }
+    return {{sx, sy}};
+}
+
+} // namespace detail
+
+/// Darcy drag over dt between the soil and the water (header comment); updates both sets' velocities.
+/// soil_volume: V_k = m_k / rho_k; water_volume: V_j; water_intrinsic_density: rho~_j. The cell lists must
+/// be those of the current positions (the bands are the soil's cell rows).
+template <class Real, class Kernel>
+void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, Real grain_density,
+                            Real gravity, Real dt, ParticleSet<2, Real>& soil, const Real* soil_volume,
+                            const CellList<2, Real>& soil_cells, ParticleSet<2, Real>& water,
+                            const Real* water_volume, const Real* water_intrinsic_density,
+                            const CellList<2, Real>& water_cells, PairwiseDragScratch<Real>& scratch) {
+    const std::size_t ns = soil.size(), n = water.size();
+    if (ns == 0 || n == 0) return;
+    const CellGrid<2, Real>& grid = soil_cells.grid();
+    const std::int64_t rows = grid.extent(1), reach = grid.reach();
+    const std::int64_t band_rows = 2 * reach;
+    const std::int64_t bands = (rows + band_rows - 1) / band_rows;
+    // The water that any pair can reach: the soil's rows and `reach` rows either side.
+    const std::int64_t first_row = grid.coord(1, soil.x[1][0]), last_row = grid.coord(1, soil.x[1][ns - 1]);
+    const std::size_t wb = water_cells.row_begin(std::max<std::int64_t>(first_row - reach, 0));
+    const std::size_t we = water_cells.row_begin(std::min<std::int64_t>(last_row + reach + 1, rows));
+    for (auto& dv : scratch.water_dv)
+        dv.resize(n);
+    scratch.water_inv_rho.resize(n);
+    Real* const dvx = scratch.water_dv[0].data();
+    Real* const dvy = scratch.water_dv[1].data();
+    Real* const inv_rho = scratch.water_inv_rho.data();
+    const detail::DragWaterArrays<Real> warr{water.x[0].data(),      water.x[1].data(), water.v[0].data(),
+                                             water.v[1].data(),      inv_rho,           water_volume,
+                                             water_intrinsic_density};
+    // Bounds of rho~_j and 1/rho_j over the reachable water, for the per-particle bound of dt/tau_kj.
+    Real max_intrinsic = 0, max_inv_rho = 0;
+    const Real rate_per_porosity2 = dt * drag.coefficient(Real(1), Real(1), gravity); // dt g / k
+#pragma omp parallel if (ns > kSoilParallelThreshold)
+    {
+#pragma omp for schedule(static) reduction(max : max_intrinsic, max_inv_rho)
+        for (std::size_t j = wb; j < we; ++j) {
+            dvx[j] = 0;
+            dvy[j] = 0;
+            inv_rho[j] = Real(1) / water.rho[j];
+            max_intrinsic = std::max(max_intrinsic, water_intrinsic_density[j]);
+            max_inv_rho = std::max(max_inv_rho, inv_rho[j]);
+        }
+        for (std::int64_t colour = 0; colour < 2; ++colour) {
+#pragma omp for schedule(dynamic, 1)
+            for (std::int64_t band = colour; band < bands; band += 2) {
+                const std::size_t kb = soil_cells.row_begin(band * band_rows);
+                const std::size_t ke = soil_cells.row_begin(std::min(band * band_rows + band_rows, rows));
+                for (std::size_t k = kb; k < ke; ++k) {
+                    // Eq. (14) with the porosity of the pack where the grains are (the soil particle's
+                    // packing): a grain at the column's surface drags the clear water next to it as a grain
+                    // of the pack, not with the phi_l = 1 of that water.
+                    const Real porosity = Real(1) - soil.rho[k] / grain_density;
+                    const detail::DragSoilParticle<Real> sk{soil.x[0][k],
+                                                            soil.x[1][k],
+                                                            soil.v[0][k],
+                                                            soil.v[1][k],
+                                                            Real(1) / soil.rho[k],
+                                                            soil_volume[k],
+                                                            rate_per_porosity2 * porosity * porosity};
+                    const bool series =
+                        sk.rate * max_intrinsic * (sk.inv_rho + max_inv_rho) <= kRelaxedSeriesBound<Real>;
+                    Vec<2, Real> J{};
+                    water_cells.for_each_range({{sk.x, sk.y}}, [&](std::size_t b, std::size_t e) {
+                        J += series ? detail::drag_range<true>(kernel, sk, warr, b, e, dvx, dvy)
+                                    : detail::drag_range<false>(kernel, sk, warr, b, e, dvx, dvy);
+                    });
+                    // Only this band touches soil particle k, and no pair reads a soil velocity but its
+                    // own: the soil's kick can follow its pairs at once.
+                    soil.v[0][k] += J[0] / soil.m[k];
+                    soil.v[1][k] += J[1] / soil.m[k];
+                }
+            }
+        }
+#pragma omp for schedule(static)
+        for (std::size_t j = wb; j < we; ++j) {
+            water.v[0][j] += dvx[j] / water.m[j];
+            water.v[1][j] += dvy[j] / water.m[j];
+        }
+    }
+}
+
+} // namespace granval::sph
