@@ -564,6 +564,7 @@ private:
         };
         resize(soil_sr_, n);
         resize(wall_sr_, nw);
+#pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             const Real inv2 = Real(1) / (soil_.rho[i] * soil_.rho[i]);
             const Tensor& sig = state_.stress[i];

@@ -109,6 +109,7 @@ public:
         build_particles(case_, eos_, water_, wall_);
         water_.name = "water";
         wall_.name = "water_wall";
+        wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         mixture_fractions();
@@ -264,6 +265,7 @@ public:
         wall_ = Set{};
         build_particles(case_, eos_, scratch, wall_);
         wall_.name = "water_wall";
+        wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         const auto phi = ck.fields.find("water_phi_filter");
@@ -278,8 +280,7 @@ public:
         // The fractions, intrinsic densities and pressures of the restored positions (for outputs before the
         // first step); the restored accelerations are kept, as evaluated with v_{n+1/2}.
         mixture_fractions();
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
     }
 
     /// Recomputes fractions and forces after fields were edited (tests).
@@ -303,8 +304,7 @@ public:
 private:
     void update_forces() {
         mixture_fractions();
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
         water_wall_state();
         buoyancy();
         soil_.refresh();
@@ -314,8 +314,7 @@ private:
     /// As update_forces, inside a step, after the density drift (phi_l is that of the drifted positions,
     /// computed in step()); the soil's own end_step() evaluates its forces after this.
     void update_forces_after_soil_state() {
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
         water_wall_state();
         buoyancy();
         water_acceleration();
@@ -328,73 +327,25 @@ private:
     }
 
     /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water
-    /// particle.
+    /// particle, filtered in time. One parallel region; the water loop is scheduled dynamically because
+    /// only the water near the soil has work (every particle's result is its own, so the schedule does not
+    /// change it).
     void mixture_fractions() {
         const Set& s = soil_.soil();
         const auto& phi = soil_.state().solid_fraction;
         const CellList<Dim, Real>& soil_cells = soil_.cells();
         const std::size_t ns = s.size(), nw = wall_.size(), n = water_.size();
         soil_volume_.resize(ns);
-        for (std::size_t k = 0; k < ns; ++k)
-            soil_volume_[k] = s.m[k] / s.rho[k];
-        wall_phi_.assign(nw, Real(0));
-#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
-        for (std::size_t w = 0; w < nw; ++w) {
-            const Vec<Dim, Real> xw = wall_.position(w);
-            Real sw = 0, sp = 0;
-            soil_cells.for_each_range(xw, [&](std::size_t b, std::size_t e) {
-                for (std::size_t k = b; k < e; ++k) {
-                    const Real dx = xw[0] - s.x[0][k], dy = xw[1] - s.x[1][k];
-                    const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k];
-                    sw += wk;
-                    sp += wk * solid_fraction_of(k, phi);
-                }
-            });
-            wall_phi_[w] = sw > Real(0) ? sp / sw : Real(0);
-        }
+        soil_solid_volume_.resize(ns);
+        wall_phi_.resize(nw);
         phi_l_.resize(n);
         const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
-#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) {
-            const Vec<Dim, Real> xi = water_.position(i);
-            Real phis = 0;
-            soil_cells.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t k = b; k < e; ++k) {
-                    const Real dx = xi[0] - s.x[0][k], dy = xi[1] - s.x[1][k];
-                    phis +=
-                        kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
-                }
-            });
-            if (!(phis > Real(0))) { // no soil within the support (most of the tank): clear water
-                phi_l_[i] = Real(1);
-                continue;
-            }
-            // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so
-            // the interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
-            Real norm = 0;
-            water_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xi[0] - water_.x[0][j], dy = xi[1] - water_.x[1][j];
-                    norm += kernel_.W(std::sqrt(dx * dx + dy * dy)) * water_.m[j] / water_.rho[j];
-                }
-            });
-            wall_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t w = b; w < e; ++w) {
-                    const Real dx = xi[0] - wall_.x[0][w], dy = xi[1] - wall_.x[1][w];
-                    const Real wv = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
-                    phis += wv * wall_phi_[w];
-                    norm += wv;
-                }
-            });
-            phi_l_[i] = std::clamp(Real(1) - phis / norm, floor, Real(1));
-        }
         // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
         // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
         // noise of the soil's positions, which the stiff water would otherwise turn into pressure noise.
-        if (phi_by_id_.empty()) {
+        const bool first = phi_by_id_.empty();
+        if (first) {
             phi_by_id_.assign(n, Real(1));
-            for (std::size_t i = 0; i < n; ++i)
-                phi_by_id_[static_cast<std::size_t>(water_.id[i])] = phi_l_[i];
             phi_time_ = time_;
         }
         const Real tau = static_cast<Real>(case_.pore.fraction_relaxation_time);
@@ -403,11 +354,78 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        for (std::size_t i = 0; i < n; ++i) {
-            Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
-            state = phi_l_[i] + (state - phi_l_[i]) * keep;
-            phi_l_[i] = state;
+        const Real *const sx = s.x[0].data(), *const sy = s.x[1].data();
+        const Real *const svol = soil_volume_.data(), *const sphv = soil_solid_volume_.data();
+#pragma omp parallel if (n > kSoilParallelThreshold)
+        {
+#pragma omp for schedule(static)
+            for (std::size_t k = 0; k < ns; ++k) {
+                soil_volume_[k] = s.m[k] / s.rho[k];
+                soil_solid_volume_[k] = soil_volume_[k] * solid_fraction_of(k, phi); // V_k phi_k
+            }
+#pragma omp for schedule(static)
+            for (std::size_t w = 0; w < nw; ++w) {
+                const Real xw = wall_.x[0][w], yw = wall_.x[1][w];
+                Real sw = 0, sp = 0;
+                soil_cells.for_each_range({{xw, yw}}, [&](std::size_t b, std::size_t e) {
+                    for (std::size_t k = b; k < e; ++k) {
+                        const Real dx = xw - sx[k], dy = yw - sy[k];
+                        const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy));
+                        sw += wk * svol[k];
+                        sp += wk * sphv[k];
+                    }
+                });
+                wall_phi_[w] = sw > Real(0) ? sp / sw : Real(0);
+            }
+#pragma omp for schedule(dynamic, 128)
+            for (std::size_t i = 0; i < n; ++i) {
+                const Real phi_l = soil_fluid_fraction(i, floor);
+                Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
+                if (first) state = phi_l;
+                state = phi_l + (state - phi_l) * keep;
+                phi_l_[i] = state;
+            }
         }
+    }
+
+    /// phi_l = 1 - phi_s at water particle i from the soil and the walls' phi_s (header comment), before
+    /// the time filter.
+    [[nodiscard]] Real soil_fluid_fraction(std::size_t i, Real floor) const {
+        const Set& s = soil_.soil();
+        const Real xi = water_.x[0][i], yi = water_.x[1][i];
+        const Vec<Dim, Real> pos{{xi, yi}};
+        const Real *const sx = s.x[0].data(), *const sy = s.x[1].data(),
+                          *const sphv = soil_solid_volume_.data();
+        Real phis = 0;
+        soil_.cells().for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            for (std::size_t k = b; k < e; ++k) {
+                const Real dx = xi - sx[k], dy = yi - sy[k];
+                phis += kernel_.W(std::sqrt(dx * dx + dy * dy)) * sphv[k];
+            }
+        });
+        if (!(phis > Real(0))) return Real(1); // no soil within the support (most of the tank): clear water
+        // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so the
+        // interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
+        const Real *const wx = water_.x[0].data(), *const wy = water_.x[1].data(),
+                          *const wm = water_.m.data(), *const wrho = water_.rho.data();
+        Real norm = 0;
+        water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            for (std::size_t j = b; j < e; ++j) {
+                const Real dx = xi - wx[j], dy = yi - wy[j];
+                norm += kernel_.W(std::sqrt(dx * dx + dy * dy)) * wm[j] / wrho[j];
+            }
+        });
+        const Real *const bx = wall_.x[0].data(), *const by = wall_.x[1].data(),
+                          *const bphi = wall_phi_.data();
+        wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            for (std::size_t w = b; w < e; ++w) {
+                const Real dx = xi - bx[w], dy = yi - by[w];
+                const Real wv = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
+                phis += wv * bphi[w];
+                norm += wv;
+            }
+        });
+        return std::clamp(Real(1) - phis / norm, floor, Real(1));
     }
 
     /// rho~ = rho / phi_l and V = m / rho of every water particle.
@@ -415,17 +433,31 @@ private:
         const std::size_t n = water_.size();
         rho_t_.resize(n);
         volume_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             rho_t_[i] = water_.rho[i] / phi_l_[i];
             volume_[i] = water_.m[i] / water_.rho[i];
         }
     }
 
-    void update_pressure() {
+    /// As intrinsic_density, with the Tait pressure of rho~ and the momentum loop's per-particle sources
+    /// 1/rho~, p/rho~^2 and m~ = rho~ V (water_acceleration), in one pass.
+    void intrinsic_state() {
         const std::size_t n = water_.size();
+        rho_t_.resize(n);
+        volume_.resize(n);
+        P_.resize(n);
+        inv_.resize(n);
+        mt_.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n; ++i) {
+            rho_t_[i] = water_.rho[i] / phi_l_[i];
+            volume_[i] = water_.m[i] / water_.rho[i];
             water_.p[i] = eos_.pressure(rho_t_[i]);
+            inv_[i] = Real(1) / rho_t_[i];
+            P_[i] = water_.p[i] * inv_[i] * inv_[i];
+            mt_[i] = rho_t_[i] * volume_[i];
+        }
     }
 
     /// Adami et al. 2012 on the intrinsic density (wall_boundary.hpp with rho~): p_w from sum p W + g . sum
@@ -445,30 +477,29 @@ private:
         const std::size_t ns = s.size();
         auto& ext = soil_.external_acceleration();
         for (int d = 0; d < Dim; ++d) {
-            ext[d].assign(ns, Real(0));
-            soil_grad_p_[d].assign(ns, Real(0));
+            ext[d].resize(ns);
+            soil_grad_p_[d].resize(ns);
         }
-        soil_p_.assign(ns, Real(0));
+        soil_p_.resize(ns);
 #pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             const Vec<Dim, Real> xk = s.position(k);
             LinearFit2<Real> fit;
             water_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = water_.x[0][j] - xk[0], dy = water_.x[1][j] - xk[1];
-                    const Real w = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume_[j];
-                    if (w > Real(0)) fit.add(w, dx, dy, water_.p[j]);
-                }
+                fit_range(kernel_, xk, water_.x[0].data(), water_.x[1].data(), volume_.data(),
+                          water_.p.data(), b, e, fit);
             });
             wall_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                for (std::size_t w = b; w < e; ++w) {
-                    const Real dx = wall_.x[0][w] - xk[0], dy = wall_.x[1][w] - xk[1];
-                    const Real wt = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
-                    if (wt > Real(0)) fit.add(wt, dx, dy, wall_.p[w]);
-                }
+                fit_range(kernel_, xk, wall_.x[0].data(), wall_.x[1].data(), wall_volume_.data(),
+                          wall_.p.data(), b, e, fit);
             });
             const auto r = fit.solve();
-            if (!r.ok) continue; // no water around: no buoyancy (reported by the pore-pressure field as 0)
+            if (!r.ok) { // no water around: no buoyancy (reported by the pore-pressure field as 0)
+                soil_p_[k] = 0;
+                for (int d = 0; d < Dim; ++d)
+                    soil_grad_p_[d][k] = ext[d][k] = 0;
+                continue;
+            }
             soil_p_[k] = r.value;
             const Vec<Dim, Real> a = buoyancy_acceleration(r.gradient, grain_density_);
             for (int d = 0; d < Dim; ++d) {
@@ -478,14 +509,26 @@ private:
         }
     }
 
+    /// Adds the samples [b, e) of one source set to the fit around xk, weights W_kj V_j (those within the
+    /// support: a third of the candidates).
+    static void fit_range(const Kernel& kernel, const Vec<Dim, Real>& xk, const Real* x, const Real* y,
+                          const Real* volume, const Real* value, std::size_t b, std::size_t e,
+                          LinearFit2<Real>& fit) {
+        for (std::size_t j = b; j < e; ++j) {
+            const Real dx = x[j] - xk[0], dy = y[j] - xk[1];
+            const Real w = kernel.W(std::sqrt(dx * dx + dy * dy)) * volume[j];
+            if (w > Real(0)) fit.add(w, dx, dy, value[j]);
+        }
+    }
+
     /// Continuity on the apparent density with delta-SPH on the intrinsic one (header comment).
     void water_density_rate() {
         const std::size_t n = water_.size(), nw = wall_.size();
         const Real delta_term = Real(2) * wcsph_.density_diffusion * kernel_.h * eos_.sound_speed;
         diffusion_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
         for (std::size_t i = 0; i < n; ++i)
             diffusion_[i] = phi_l_[i] * delta_term / water_.rho[i];
-        wall_volume_.assign(nw, volume0_);
         // drho_i = rho_i (sum_j V_j v_ij . grad W_ij - (phi_l,i delta_term / rho_i) sum_j V_j (rho~_j -
         // rho~_i - rho~^H_ji) F_ij); walls at rest with their volumes, no diffusion from walls.
         const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
@@ -504,17 +547,9 @@ private:
 
     /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P =
     /// p/rho~^2, 1/rho~, m~ = rho~ V: pressure, Monaghan artificial viscosity, Morris laminar viscosity,
-    /// gravity. Drag is applied separately (exchange_drag).
+    /// gravity. Drag is applied separately (exchange_drag). P_, inv_ and mt_ are intrinsic_state()'s.
     void water_acceleration() {
         const std::size_t n = water_.size(), nw = wall_.size();
-        P_.resize(n);
-        inv_.resize(n);
-        mt_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            inv_[i] = Real(1) / rho_t_[i];
-            P_[i] = water_.p[i] * inv_[i] * inv_[i];
-            mt_[i] = rho_t_[i] * volume_[i];
-        }
         wall_q_.update(wall_);
         const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
                                             water_.v[1].data(), P_.data(),          inv_.data(),
@@ -553,7 +588,7 @@ private:
     CellGrid<Dim, Real> grid_;
     Set water_, wall_;
     CellList<Dim, Real> water_cells_, wall_cells_;
-    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_;
+    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, soil_solid_volume_, wall_phi_;
     std::vector<Real> P_, inv_, mt_, diffusion_, wall_volume_;
     WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
     PairQuotients<Real> wall_q_;
