@@ -394,13 +394,16 @@ private:
         const Set& s = soil_.soil();
         const Real xi = water_.x[0][i], yi = water_.x[1][i];
         const Vec<Dim, Real> pos{{xi, yi}};
+        // Candidates beyond the support (two thirds) are skipped before the kernel: W is 0 there.
+        const Real support2 = kernel_.support() * kernel_.support();
         const Real *const sx = s.x[0].data(), *const sy = s.x[1].data(),
                           *const sphv = soil_solid_volume_.data();
         Real phis = 0;
         soil_.cells().for_each_range(pos, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 const Real dx = xi - sx[k], dy = yi - sy[k];
-                phis += kernel_.W(std::sqrt(dx * dx + dy * dy)) * sphv[k];
+                const Real r2 = dx * dx + dy * dy;
+                if (r2 < support2) phis += kernel_.W(std::sqrt(r2)) * sphv[k];
             }
         });
         if (!(phis > Real(0))) return Real(1); // no soil within the support (most of the tank): clear water
@@ -412,7 +415,8 @@ private:
         water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
             for (std::size_t j = b; j < e; ++j) {
                 const Real dx = xi - wx[j], dy = yi - wy[j];
-                norm += kernel_.W(std::sqrt(dx * dx + dy * dy)) * wm[j] / wrho[j];
+                const Real r2 = dx * dx + dy * dy;
+                if (r2 < support2) norm += kernel_.W(std::sqrt(r2)) * wm[j] / wrho[j];
             }
         });
         const Real *const bx = wall_.x[0].data(), *const by = wall_.x[1].data(),
@@ -420,7 +424,9 @@ private:
         wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
             for (std::size_t w = b; w < e; ++w) {
                 const Real dx = xi - bx[w], dy = yi - by[w];
-                const Real wv = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
+                const Real r2 = dx * dx + dy * dy;
+                if (r2 >= support2) continue;
+                const Real wv = kernel_.W(std::sqrt(r2)) * volume0_;
                 phis += wv * bphi[w];
                 norm += wv;
             }
@@ -481,7 +487,8 @@ private:
             soil_grad_p_[d].resize(ns);
         }
         soil_p_.resize(ns);
-#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
+        // Dynamic: the soil next to the walls has twice the candidates (each particle's fit is its own).
+#pragma omp parallel for schedule(dynamic, 64) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             const Vec<Dim, Real> xk = s.position(k);
             LinearFit2<Real> fit;
@@ -514,9 +521,12 @@ private:
     static void fit_range(const Kernel& kernel, const Vec<Dim, Real>& xk, const Real* x, const Real* y,
                           const Real* volume, const Real* value, std::size_t b, std::size_t e,
                           LinearFit2<Real>& fit) {
+        const Real support2 = kernel.support() * kernel.support();
         for (std::size_t j = b; j < e; ++j) {
             const Real dx = x[j] - xk[0], dy = y[j] - xk[1];
-            const Real w = kernel.W(std::sqrt(dx * dx + dy * dy)) * volume[j];
+            const Real r2 = dx * dx + dy * dy;
+            if (r2 >= support2) continue;
+            const Real w = kernel.W(std::sqrt(r2)) * volume[j];
             if (w > Real(0)) fit.add(w, dx, dy, value[j]);
         }
     }
