@@ -18,6 +18,7 @@
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/soil_solver.hpp"
+#include "granval/sph/wcsph.hpp"
 
 #include <algorithm>
 #include <array>
@@ -51,31 +52,35 @@ struct DragWaterArrays {
     const Real *x, *y, *vx, *vy, *inv_rho, *volume, *intrinsic_density;
 };
 
-/// The pairs of soil particle k with water candidates [b, e): adds -J_kj to dv of each j and returns sum_j
-/// J_kj. Series: every dt/tau_kj of the range is known to be <= kRelaxedSeriesBound, so the relaxed
-/// fraction is the library-free series and the loop vectorises; otherwise relaxed_fraction() per pair.
-template <bool Series, class Real, class Kernel>
-inline Vec<2, Real> drag_range(const Kernel& kernel, const DragSoilParticle<Real> k,
-                               const DragWaterArrays<Real> w, std::size_t b, std::size_t e, Real* dvx,
-                               Real* dvy) {
+/// The pairs of soil particle k with the water candidates of one block (for_each_block in wcsph.hpp: lane l
+/// is candidate start + l, active in [lo, e)): adds -J_kj to dv of each active j and J_kj to lane l of
+/// acc. Series: every dt/tau_kj is known to be <= kRelaxedSeriesBound, so the relaxed fraction is the
+/// library-free series and the block vectorises; otherwise relaxed_fraction() per pair. Inactive lanes
+/// neither read nor write dv: they may belong to another band's water.
+template <bool Series, class Real, class Kernel, class Lanes>
+inline void drag_block(const Kernel& kernel, const DragSoilParticle<Real> k, const DragWaterArrays<Real> w,
+                       Lanes lanes, std::size_t start, std::size_t lo, std::size_t e, Real* dvx, Real* dvy,
+                       Real* acc_x, Real* acc_y) {
     const Real *const wx = w.x, *const wy = w.y, *const wvx = w.vx, *const wvy = w.vy;
     const Real *const winv = w.inv_rho, *const wvol = w.volume, *const wrt = w.intrinsic_density;
-    Real sx = 0, sy = 0;
-#pragma omp simd reduction(+ : sx, sy)
-    for (std::size_t j = b; j < e; ++j) {
+#pragma omp simd
+    for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
+        const std::size_t j = start + l;
         const Real dx = k.x - wx[j], dy = k.y - wy[j];
         const Real weight = k.volume * wvol[j] * kernel.W(std::sqrt(dx * dx + dy * dy));
         const Real S = k.inv_rho + winv[j]; // 1 / m*
         const Real x = k.rate * wrt[j] * S; // dt / tau_kj
         const Real f = Series ? relaxed_fraction_series(x) : relaxed_fraction(x);
-        const Real c = weight > Real(0) ? weight * f / S : Real(0);
+        const bool pair = j >= lo && j < e && weight > Real(0);
+        const Real c = pair ? weight * f / S : Real(0);
         const Real jx = c * (wvx[j] - k.vx), jy = c * (wvy[j] - k.vy);
-        sx += jx;
-        sy += jy;
-        dvx[j] -= jx;
-        dvy[j] -= jy;
+        acc_x[l] += jx;
+        acc_y[l] += jy;
+        if (pair) {
+            dvx[j] -= jx;
+            dvy[j] -= jy;
+        }
     }
-    return {{sx, sy}};
 }
 
 } // namespace detail
@@ -89,6 +94,7 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                             const CellList<2, Real>& soil_cells, ParticleSet<2, Real>& water,
                             const Real* water_volume, const Real* water_intrinsic_density,
                             const CellList<2, Real>& water_cells, PairwiseDragScratch<Real>& scratch) {
+    constexpr std::size_t W = detail::kPairLanes<Real>;
     const std::size_t ns = soil.size(), n = water.size();
     if (ns == 0 || n == 0) return;
     const CellGrid<2, Real>& grid = soil_cells.grid();
@@ -140,15 +146,28 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                                                             rate_per_porosity2 * porosity * porosity};
                     const bool series =
                         sk.rate * max_intrinsic * (sk.inv_rho + max_inv_rho) <= kRelaxedSeriesBound<Real>;
-                    Vec<2, Real> J{};
+                    alignas(64) Real acc_x[W] = {};
+                    alignas(64) Real acc_y[W] = {};
                     water_cells.for_each_range({{sk.x, sk.y}}, [&](std::size_t b, std::size_t e) {
-                        J += series ? detail::drag_range<true>(kernel, sk, warr, b, e, dvx, dvy)
-                                    : detail::drag_range<false>(kernel, sk, warr, b, e, dvx, dvy);
+                        detail::for_each_block<Real>(
+                            b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                                if (series)
+                                    detail::drag_block<true>(kernel, sk, warr, lanes, start, lo, end, dvx,
+                                                             dvy, acc_x, acc_y);
+                                else
+                                    detail::drag_block<false>(kernel, sk, warr, lanes, start, lo, end, dvx,
+                                                              dvy, acc_x, acc_y);
+                            });
                     });
+                    Real Jx = 0, Jy = 0;
+                    for (std::size_t l = 0; l < W; ++l) {
+                        Jx += acc_x[l];
+                        Jy += acc_y[l];
+                    }
                     // Only this band touches soil particle k, and no pair reads a soil velocity but its
                     // own: the soil's kick can follow its pairs at once.
-                    soil.v[0][k] += J[0] / soil.m[k];
-                    soil.v[1][k] += J[1] / soil.m[k];
+                    soil.v[0][k] += Jx / soil.m[k];
+                    soil.v[1][k] += Jy / soil.m[k];
                 }
             }
         }
