@@ -50,6 +50,7 @@
 #include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
+#include "granval/sph/mixture_fraction.hpp"
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
@@ -327,9 +328,9 @@ private:
     }
 
     /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water
-    /// particle, filtered in time. One parallel region; the water loop is scheduled dynamically because
-    /// only the water near the soil has work (every particle's result is its own, so the schedule does not
-    /// change it).
+    /// particle (mixture_fraction.hpp), filtered in time. One parallel region; the water loop is scheduled
+    /// dynamically because only the water near the soil has work (every particle's result is its own, so the
+    /// schedule does not change it).
     void mixture_fractions() {
         const Set& s = soil_.soil();
         const auto& phi = soil_.state().solid_fraction;
@@ -339,6 +340,7 @@ private:
         soil_solid_volume_.resize(ns);
         wall_phi_.resize(nw);
         phi_l_.resize(n);
+        volume_.resize(n);
         const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
         // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
         // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
@@ -354,84 +356,37 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        const Real *const sx = s.x[0].data(), *const sy = s.x[1].data();
-        const Real *const svol = soil_volume_.data(), *const sphv = soil_solid_volume_.data();
+        const FractionSource<Real> soil_v{s.x[0].data(), s.x[1].data(), soil_volume_.data(), &soil_cells};
+        const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(),
+                                            &soil_cells};
+        const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(),
+                                           &water_cells_};
+        const FractionSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(),
+                                         &wall_cells_};
 #pragma omp parallel if (n > kSoilParallelThreshold)
         {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
             for (std::size_t k = 0; k < ns; ++k) {
                 soil_volume_[k] = s.m[k] / s.rho[k];
                 soil_solid_volume_[k] = soil_volume_[k] * solid_fraction_of(k, phi); // V_k phi_k
             }
 #pragma omp for schedule(static)
-            for (std::size_t w = 0; w < nw; ++w) {
-                const Real xw = wall_.x[0][w], yw = wall_.x[1][w];
-                Real sw = 0, sp = 0;
-                soil_cells.for_each_range({{xw, yw}}, [&](std::size_t b, std::size_t e) {
-                    for (std::size_t k = b; k < e; ++k) {
-                        const Real dx = xw - sx[k], dy = yw - sy[k];
-                        const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy));
-                        sw += wk * svol[k];
-                        sp += wk * sphv[k];
-                    }
-                });
-                wall_phi_[w] = sw > Real(0) ? sp / sw : Real(0);
-            }
+            for (std::size_t j = 0; j < n; ++j) // as intrinsic_density() then gives them
+                volume_[j] = water_.m[j] / water_.rho[j];
+#pragma omp for schedule(static)
+            for (std::size_t w = 0; w < nw; ++w)
+                wall_phi_[w] = wall_solid_fraction(kernel_, wall_.x[0][w], wall_.x[1][w], soil_v,
+                                                   soil_solid_volume_.data());
 #pragma omp for schedule(dynamic, 128)
             for (std::size_t i = 0; i < n; ++i) {
-                const Real phi_l = soil_fluid_fraction(i, floor);
+                const Real phi_l = fluid_fraction_at(kernel_, water_.x[0][i], water_.x[1][i], soil_phi,
+                                                     water_v, walls, volume0_, floor);
                 Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
                 if (first) state = phi_l;
                 state = phi_l + (state - phi_l) * keep;
                 phi_l_[i] = state;
             }
         }
-    }
-
-    /// phi_l = 1 - phi_s at water particle i from the soil and the walls' phi_s (header comment), before
-    /// the time filter.
-    [[nodiscard]] Real soil_fluid_fraction(std::size_t i, Real floor) const {
-        const Set& s = soil_.soil();
-        const Real xi = water_.x[0][i], yi = water_.x[1][i];
-        const Vec<Dim, Real> pos{{xi, yi}};
-        // Candidates beyond the support (two thirds) are skipped before the kernel: W is 0 there.
-        const Real support2 = kernel_.support() * kernel_.support();
-        const Real *const sx = s.x[0].data(), *const sy = s.x[1].data(),
-                          *const sphv = soil_solid_volume_.data();
-        Real phis = 0;
-        soil_.cells().for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            for (std::size_t k = b; k < e; ++k) {
-                const Real dx = xi - sx[k], dy = yi - sy[k];
-                const Real r2 = dx * dx + dy * dy;
-                if (r2 < support2) phis += kernel_.W(std::sqrt(r2)) * sphv[k];
-            }
-        });
-        if (!(phis > Real(0))) return Real(1); // no soil within the support (most of the tank): clear water
-        // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so the
-        // interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
-        const Real *const wx = water_.x[0].data(), *const wy = water_.x[1].data(),
-                          *const wm = water_.m.data(), *const wrho = water_.rho.data();
-        Real norm = 0;
-        water_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            for (std::size_t j = b; j < e; ++j) {
-                const Real dx = xi - wx[j], dy = yi - wy[j];
-                const Real r2 = dx * dx + dy * dy;
-                if (r2 < support2) norm += kernel_.W(std::sqrt(r2)) * wm[j] / wrho[j];
-            }
-        });
-        const Real *const bx = wall_.x[0].data(), *const by = wall_.x[1].data(),
-                          *const bphi = wall_phi_.data();
-        wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            for (std::size_t w = b; w < e; ++w) {
-                const Real dx = xi - bx[w], dy = yi - by[w];
-                const Real r2 = dx * dx + dy * dy;
-                if (r2 >= support2) continue;
-                const Real wv = kernel_.W(std::sqrt(r2)) * volume0_;
-                phis += wv * bphi[w];
-                norm += wv;
-            }
-        });
-        return std::clamp(Real(1) - phis / norm, floor, Real(1));
     }
 
     /// rho~ = rho / phi_l and V = m / rho of every water particle.
