@@ -38,7 +38,8 @@
 //   walls       Adami et al. 2012 on intrinsic densities (p_w from sum p W + g . sum rho~ r W), V_w = dx^2.
 // Soil: SoilSolver with the effective stress initialised from the buoyant weight, and the buoyancy
 //   -grad p / rho~_s (models/buoyancy.hpp: exact for linear pressure fields) as its external acceleration.
-// Drag (models/darcy_drag.hpp): every overlapping soil-water pair (k, j) exchanges over dt the momentum
+// Drag (models/darcy_drag.hpp; the pair pass in pairwise_drag.hpp): every overlapping soil-water pair
+//   (k, j) exchanges over dt the momentum
 //   J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),  m* = rho_s rho_l / (rho_s + rho_l),
 //   1/tau = C_d (1/rho_s + 1/rho_l), C_d = phi_l,k^2 rho~_j g / k (Eq. 14, phi_l,k = 1 - rho_k/rho~_s the
 //   porosity of the pack at the grains): +J to the soil particle, -J to
@@ -49,9 +50,11 @@
 #include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
+#include "granval/sph/mixture_fraction.hpp"
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/pairwise_drag.hpp"
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/tait.hpp"
@@ -107,6 +110,7 @@ public:
         build_particles(case_, eos_, water_, wall_);
         water_.name = "water";
         wall_.name = "water_wall";
+        wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         mixture_fractions();
@@ -262,6 +266,7 @@ public:
         wall_ = Set{};
         build_particles(case_, eos_, scratch, wall_);
         wall_.name = "water_wall";
+        wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         const auto phi = ck.fields.find("water_phi_filter");
@@ -276,8 +281,7 @@ public:
         // The fractions, intrinsic densities and pressures of the restored positions (for outputs before the
         // first step); the restored accelerations are kept, as evaluated with v_{n+1/2}.
         mixture_fractions();
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
     }
 
     /// Recomputes fractions and forces after fields were edited (tests).
@@ -301,8 +305,7 @@ public:
 private:
     void update_forces() {
         mixture_fractions();
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
         water_wall_state();
         buoyancy();
         soil_.refresh();
@@ -312,8 +315,7 @@ private:
     /// As update_forces, inside a step, after the density drift (phi_l is that of the drifted positions,
     /// computed in step()); the soil's own end_step() evaluates its forces after this.
     void update_forces_after_soil_state() {
-        intrinsic_density();
-        update_pressure();
+        intrinsic_state();
         water_wall_state();
         buoyancy();
         water_acceleration();
@@ -326,73 +328,26 @@ private:
     }
 
     /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water
-    /// particle.
+    /// particle (mixture_fraction.hpp), filtered in time. One parallel region; the water loop is scheduled
+    /// dynamically because only the water near the soil has work (every particle's result is its own, so the
+    /// schedule does not change it).
     void mixture_fractions() {
         const Set& s = soil_.soil();
         const auto& phi = soil_.state().solid_fraction;
         const CellList<Dim, Real>& soil_cells = soil_.cells();
         const std::size_t ns = s.size(), nw = wall_.size(), n = water_.size();
         soil_volume_.resize(ns);
-        for (std::size_t k = 0; k < ns; ++k)
-            soil_volume_[k] = s.m[k] / s.rho[k];
-        wall_phi_.assign(nw, Real(0));
-#pragma omp parallel for schedule(static) if (nw > kWallParallelThreshold)
-        for (std::size_t w = 0; w < nw; ++w) {
-            const Vec<Dim, Real> xw = wall_.position(w);
-            Real sw = 0, sp = 0;
-            soil_cells.for_each_range(xw, [&](std::size_t b, std::size_t e) {
-                for (std::size_t k = b; k < e; ++k) {
-                    const Real dx = xw[0] - s.x[0][k], dy = xw[1] - s.x[1][k];
-                    const Real wk = kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k];
-                    sw += wk;
-                    sp += wk * solid_fraction_of(k, phi);
-                }
-            });
-            wall_phi_[w] = sw > Real(0) ? sp / sw : Real(0);
-        }
+        soil_solid_volume_.resize(ns);
+        wall_phi_.resize(nw);
         phi_l_.resize(n);
+        volume_.resize(n);
         const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
-#pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) {
-            const Vec<Dim, Real> xi = water_.position(i);
-            Real phis = 0;
-            soil_cells.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t k = b; k < e; ++k) {
-                    const Real dx = xi[0] - s.x[0][k], dy = xi[1] - s.x[1][k];
-                    phis +=
-                        kernel_.W(std::sqrt(dx * dx + dy * dy)) * soil_volume_[k] * solid_fraction_of(k, phi);
-                }
-            });
-            if (!(phis > Real(0))) { // no soil within the support (most of the tank): clear water
-                phi_l_[i] = Real(1);
-                continue;
-            }
-            // Normalised by the kernel sum of the mixture volumes (water and walls tile the whole tank), so
-            // the interior of the column sees exactly its solid fraction whatever the kernel's lattice sum.
-            Real norm = 0;
-            water_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = xi[0] - water_.x[0][j], dy = xi[1] - water_.x[1][j];
-                    norm += kernel_.W(std::sqrt(dx * dx + dy * dy)) * water_.m[j] / water_.rho[j];
-                }
-            });
-            wall_cells_.for_each_range(xi, [&](std::size_t b, std::size_t e) {
-                for (std::size_t w = b; w < e; ++w) {
-                    const Real dx = xi[0] - wall_.x[0][w], dy = xi[1] - wall_.x[1][w];
-                    const Real wv = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
-                    phis += wv * wall_phi_[w];
-                    norm += wv;
-                }
-            });
-            phi_l_[i] = std::clamp(Real(1) - phis / norm, floor, Real(1));
-        }
         // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
         // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
         // noise of the soil's positions, which the stiff water would otherwise turn into pressure noise.
-        if (phi_by_id_.empty()) {
+        const bool first = phi_by_id_.empty();
+        if (first) {
             phi_by_id_.assign(n, Real(1));
-            for (std::size_t i = 0; i < n; ++i)
-                phi_by_id_[static_cast<std::size_t>(water_.id[i])] = phi_l_[i];
             phi_time_ = time_;
         }
         const Real tau = static_cast<Real>(case_.pore.fraction_relaxation_time);
@@ -401,10 +356,36 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        for (std::size_t i = 0; i < n; ++i) {
-            Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
-            state = phi_l_[i] + (state - phi_l_[i]) * keep;
-            phi_l_[i] = state;
+        const FractionSource<Real> soil_v{s.x[0].data(), s.x[1].data(), soil_volume_.data(), &soil_cells};
+        const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(),
+                                            &soil_cells};
+        const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(),
+                                           &water_cells_};
+        const FractionSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(),
+                                         &wall_cells_};
+#pragma omp parallel if (n > kSoilParallelThreshold)
+        {
+#pragma omp for schedule(static) nowait
+            for (std::size_t k = 0; k < ns; ++k) {
+                soil_volume_[k] = s.m[k] / s.rho[k];
+                soil_solid_volume_[k] = soil_volume_[k] * solid_fraction_of(k, phi); // V_k phi_k
+            }
+#pragma omp for schedule(static)
+            for (std::size_t j = 0; j < n; ++j) // as intrinsic_density() then gives them
+                volume_[j] = water_.m[j] / water_.rho[j];
+#pragma omp for schedule(static)
+            for (std::size_t w = 0; w < nw; ++w)
+                wall_phi_[w] = wall_solid_fraction(kernel_, wall_.x[0][w], wall_.x[1][w], soil_v,
+                                                   soil_solid_volume_.data());
+#pragma omp for schedule(dynamic, 128)
+            for (std::size_t i = 0; i < n; ++i) {
+                const Real phi_l = fluid_fraction_at(kernel_, water_.x[0][i], water_.x[1][i], soil_phi,
+                                                     water_v, walls, volume0_, floor);
+                Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
+                if (first) state = phi_l;
+                state = phi_l + (state - phi_l) * keep;
+                phi_l_[i] = state;
+            }
         }
     }
 
@@ -413,17 +394,31 @@ private:
         const std::size_t n = water_.size();
         rho_t_.resize(n);
         volume_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             rho_t_[i] = water_.rho[i] / phi_l_[i];
             volume_[i] = water_.m[i] / water_.rho[i];
         }
     }
 
-    void update_pressure() {
+    /// As intrinsic_density, with the Tait pressure of rho~ and the momentum loop's per-particle sources
+    /// 1/rho~, p/rho~^2 and m~ = rho~ V (water_acceleration), in one pass.
+    void intrinsic_state() {
         const std::size_t n = water_.size();
+        rho_t_.resize(n);
+        volume_.resize(n);
+        P_.resize(n);
+        inv_.resize(n);
+        mt_.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n; ++i) {
+            rho_t_[i] = water_.rho[i] / phi_l_[i];
+            volume_[i] = water_.m[i] / water_.rho[i];
             water_.p[i] = eos_.pressure(rho_t_[i]);
+            inv_[i] = Real(1) / rho_t_[i];
+            P_[i] = water_.p[i] * inv_[i] * inv_[i];
+            mt_[i] = rho_t_[i] * volume_[i];
+        }
     }
 
     /// Adami et al. 2012 on the intrinsic density (wall_boundary.hpp with rho~): p_w from sum p W + g . sum
@@ -443,30 +438,30 @@ private:
         const std::size_t ns = s.size();
         auto& ext = soil_.external_acceleration();
         for (int d = 0; d < Dim; ++d) {
-            ext[d].assign(ns, Real(0));
-            soil_grad_p_[d].assign(ns, Real(0));
+            ext[d].resize(ns);
+            soil_grad_p_[d].resize(ns);
         }
-        soil_p_.assign(ns, Real(0));
-#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
+        soil_p_.resize(ns);
+        // Dynamic: the soil next to the walls has twice the candidates (each particle's fit is its own).
+#pragma omp parallel for schedule(dynamic, 64) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             const Vec<Dim, Real> xk = s.position(k);
             LinearFit2<Real> fit;
             water_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j) {
-                    const Real dx = water_.x[0][j] - xk[0], dy = water_.x[1][j] - xk[1];
-                    const Real w = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume_[j];
-                    if (w > Real(0)) fit.add(w, dx, dy, water_.p[j]);
-                }
+                fit_range(kernel_, xk, water_.x[0].data(), water_.x[1].data(), volume_.data(),
+                          water_.p.data(), b, e, fit);
             });
             wall_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                for (std::size_t w = b; w < e; ++w) {
-                    const Real dx = wall_.x[0][w] - xk[0], dy = wall_.x[1][w] - xk[1];
-                    const Real wt = kernel_.W(std::sqrt(dx * dx + dy * dy)) * volume0_;
-                    if (wt > Real(0)) fit.add(wt, dx, dy, wall_.p[w]);
-                }
+                fit_range(kernel_, xk, wall_.x[0].data(), wall_.x[1].data(), wall_volume_.data(),
+                          wall_.p.data(), b, e, fit);
             });
             const auto r = fit.solve();
-            if (!r.ok) continue; // no water around: no buoyancy (reported by the pore-pressure field as 0)
+            if (!r.ok) { // no water around: no buoyancy (reported by the pore-pressure field as 0)
+                soil_p_[k] = 0;
+                for (int d = 0; d < Dim; ++d)
+                    soil_grad_p_[d][k] = ext[d][k] = 0;
+                continue;
+            }
             soil_p_[k] = r.value;
             const Vec<Dim, Real> a = buoyancy_acceleration(r.gradient, grain_density_);
             for (int d = 0; d < Dim; ++d) {
@@ -476,14 +471,29 @@ private:
         }
     }
 
+    /// Adds the samples [b, e) of one source set to the fit around xk, weights W_kj V_j (those within the
+    /// support: a third of the candidates).
+    static void fit_range(const Kernel& kernel, const Vec<Dim, Real>& xk, const Real* x, const Real* y,
+                          const Real* volume, const Real* value, std::size_t b, std::size_t e,
+                          LinearFit2<Real>& fit) {
+        const Real support2 = kernel.support() * kernel.support();
+        for (std::size_t j = b; j < e; ++j) {
+            const Real dx = x[j] - xk[0], dy = y[j] - xk[1];
+            const Real r2 = dx * dx + dy * dy;
+            if (r2 >= support2) continue;
+            const Real w = kernel.W(std::sqrt(r2)) * volume[j];
+            if (w > Real(0)) fit.add(w, dx, dy, value[j]);
+        }
+    }
+
     /// Continuity on the apparent density with delta-SPH on the intrinsic one (header comment).
     void water_density_rate() {
         const std::size_t n = water_.size(), nw = wall_.size();
         const Real delta_term = Real(2) * wcsph_.density_diffusion * kernel_.h * eos_.sound_speed;
         diffusion_.resize(n);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
         for (std::size_t i = 0; i < n; ++i)
             diffusion_[i] = phi_l_[i] * delta_term / water_.rho[i];
-        wall_volume_.assign(nw, volume0_);
         // drho_i = rho_i (sum_j V_j v_ij . grad W_ij - (phi_l,i delta_term / rho_i) sum_j V_j (rho~_j -
         // rho~_i - rho~^H_ji) F_ij); walls at rest with their volumes, no diffusion from walls.
         const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
@@ -502,17 +512,9 @@ private:
 
     /// WCSPH momentum on intrinsic fields (header comment): wcsph.hpp's pair loop with the sources P =
     /// p/rho~^2, 1/rho~, m~ = rho~ V: pressure, Monaghan artificial viscosity, Morris laminar viscosity,
-    /// gravity. Drag is applied separately (exchange_drag).
+    /// gravity. Drag is applied separately (exchange_drag). P_, inv_ and mt_ are intrinsic_state()'s.
     void water_acceleration() {
         const std::size_t n = water_.size(), nw = wall_.size();
-        P_.resize(n);
-        inv_.resize(n);
-        mt_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            inv_[i] = Real(1) / rho_t_[i];
-            P_[i] = water_.p[i] * inv_[i] * inv_[i];
-            mt_[i] = rho_t_[i] * volume_[i];
-        }
         wall_q_.update(wall_);
         const detail::PairSource<Real> fsrc{water_.x[0].data(), water_.x[1].data(), water_.v[0].data(),
                                             water_.v[1].data(), P_.data(),          inv_.data(),
@@ -528,70 +530,12 @@ private:
                       water_.a[0].data(), water_.a[1].data());
     }
 
-    /// The momentum soil particle k receives from water particle j over dt (header comment); computed by the
-    /// same expression from both sides, so the two loops below exchange exactly opposite momenta.
-    [[nodiscard]] Vec<Dim, Real> drag_impulse(std::size_t k, std::size_t j, Real dt, Real g) const {
-        const Set& s = soil_.soil();
-        const Real dx = s.x[0][k] - water_.x[0][j], dy = s.x[1][k] - water_.x[1][j];
-        const Real w = soil_volume_[k] * volume_[j] * kernel_.W(std::sqrt(dx * dx + dy * dy));
-        if (!(w > Real(0))) return {};
-        // Eq. (14) with the porosity of the pack where the grains are (the soil particle's packing): a grain
-        // at the column's surface drags the clear water next to it as a grain of the pack, not with the
-        // phi_l = 1 of that water, which would make the drag largest outside the pack.
-        const Real cd = drag_.coefficient(Real(1) - s.rho[k] / grain_density_, rho_t_[j], g);
-        const DragExchange<Dim, Real> ex =
-            relax_relative_velocity(velocity(s, k), velocity(water_, j), s.rho[k], water_.rho[j], cd, dt);
-        return ex.momentum_to_solid * w;
-    }
-
-    [[nodiscard]] static Vec<Dim, Real> velocity(const Set& s, std::size_t i) {
-        Vec<Dim, Real> v;
-        for (int d = 0; d < Dim; ++d)
-            v[d] = s.v[d][i];
-        return v;
-    }
-
-    /// Darcy drag over dt: Jacobi over the pairs (all impulses from the velocities before the step), each
-    /// pair's impulse computed once and applied to both particles, so the exchange is exactly antisymmetric.
-    /// The soil particles run in parallel and keep their pairs' impulses; the water's share is added
-    /// serially in a fixed order (deterministic for any thread count).
+    /// Darcy drag over dt (pairwise_drag.hpp): every overlapping soil-water pair exchanges its exactly
+    /// relaxed impulse, computed once from the velocities before the step.
     void exchange_drag(Real dt) {
-        Set& s = soil_.soil();
-        const std::size_t ns = s.size(), n = water_.size();
-        const Real g = static_cast<Real>(case_.gravity);
-        pair_start_.assign(ns + 1, 0);
-        // Candidate counts bound each soil particle's pairs: slots [pair_start_[k], pair_start_[k+1]).
-        for (std::size_t k = 0; k < ns; ++k) {
-            std::size_t count = 0;
-            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) { count += e - b; });
-            pair_start_[k + 1] = pair_start_[k] + count;
-        }
-        pair_water_.resize(pair_start_[ns]);
-        for (int d = 0; d < Dim; ++d)
-            pair_impulse_[d].resize(pair_start_[ns]);
-#pragma omp parallel for schedule(static) if (ns > kSoilParallelThreshold)
-        for (std::size_t k = 0; k < ns; ++k) {
-            std::size_t slot = pair_start_[k];
-            Vec<Dim, Real> J{};
-            water_cells_.for_each_range(s.position(k), [&](std::size_t b, std::size_t e) {
-                for (std::size_t j = b; j < e; ++j, ++slot) {
-                    const Vec<Dim, Real> Jkj = drag_impulse(k, j, dt, g);
-                    pair_water_[slot] = j;
-                    for (int d = 0; d < Dim; ++d)
-                        pair_impulse_[d][slot] = Jkj[d];
-                    J += Jkj;
-                }
-            });
-            for (int d = 0; d < Dim; ++d)
-                s.v[d][k] += J[d] / s.m[k];
-        }
-        for (int d = 0; d < Dim; ++d) {
-            water_dv_[d].assign(n, Real(0));
-            for (std::size_t q = 0; q < pair_water_.size(); ++q)
-                water_dv_[d][pair_water_[q]] -= pair_impulse_[d][q];
-            for (std::size_t j = 0; j < n; ++j)
-                water_.v[d][j] += water_dv_[d][j] / water_.m[j];
-        }
+        exchange_pairwise_drag(kernel_, drag_, grain_density_, static_cast<Real>(case_.gravity), dt,
+                               soil_.soil(), soil_volume_.data(), soil_.cells(), water_, volume_.data(),
+                               rho_t_.data(), water_cells_, drag_scratch_);
     }
 
     CaseSpec case_;
@@ -609,13 +553,12 @@ private:
     CellGrid<Dim, Real> grid_;
     Set water_, wall_;
     CellList<Dim, Real> water_cells_, wall_cells_;
-    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, wall_phi_;
+    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, soil_solid_volume_, wall_phi_;
     std::vector<Real> P_, inv_, mt_, diffusion_, wall_volume_;
     WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
     PairQuotients<Real> wall_q_;
     std::vector<Real> soil_p_;
-    std::vector<std::size_t> pair_start_, pair_water_; ///< drag pairs of the step (exchange_drag)
-    std::array<std::vector<Real>, Dim> pair_impulse_, water_dv_;
+    PairwiseDragScratch<Real> drag_scratch_;
     std::array<std::vector<Real>, Dim> soil_grad_p_;
     std::vector<Real> phi_by_id_; ///< filtered phi_l of every water particle, by id (water ids are 0..n-1)
     double phi_time_ = 0.0;
