@@ -2,7 +2,8 @@
 # Validation runs of the submerged collapse (docs/validation.md "Submerged collapse"): the paper's water and
 # glycerine cases, the column at rest, K3 = 0 and a lower k, at a coarse resolution, then one summary table.
 #   scripts/validate-two-fluid.sh [OUT_DIR] [DX] [E]      (defaults: /tmp/granval-two-fluid, 0.005 m, 15e6 Pa)
-# Two runs at a time, one thread each; about 40 min in all on 2 cores at the defaults.
+# Two runs at a time, one thread each; about 50 min in all on 2 cores at the defaults. A run whose
+# OUT_DIR/NAME/run.json exists is not repeated (delete that folder to rerun it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 exe="$root/build/apps/granval"
@@ -14,11 +15,12 @@ mkdir -p "$out"
 common="--dx $dx --quiet --set soil.youngs_modulus=$E --set sph.threads=1 --set output.interval=0.02"
 run() { # name case end [extra --set ...]
   local name=$1 case=$2 end=$3; shift 3
+  [ -f "$out/$name/run.json" ] && return 0
   "$exe" simulate "$root/data/cases/$case.toml" --out "$out/$name" $common --end-time "$end" "$@" \
     > "$out/$name.log" 2>&1 || echo "$name: failed (see $out/$name.log)"
 }
 run water_dense_at_rest water_dense_at_rest 0.5 & run water_loose water_loose 3.0 & wait
-run water_dense water_dense 4.5 & run water_loose_k3_0 water_loose 3.0 --set soil.k3=0 & wait
+run water_dense water_dense 8.0 & run water_loose_k3_0 water_loose 3.0 --set soil.k3=0 & wait
 run water_dense_k3_0 water_dense 4.5 --set soil.k3=0 & run water_loose_k_low water_loose 3.0 --set fluid.hydraulic_conductivity=1e-4 & wait
 run glycerine_loose glycerine_loose 3.0 & run glycerine_dense glycerine_dense 3.0 & wait
 python3 - "$out" <<'PY'

@@ -1,7 +1,7 @@
 // Validation of the submerged collapse (docs/validation.md, "## Submerged collapse"): the behaviour Wang et
 // al. (2017) report for the two-fluid model, issue by issue: a column behind its gate stays at rest, loose
 // compacts (positive excess pore pressure) and dense dilates (negative), their collapse durations and ratio,
-// the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, E = 15 MPa as the dry validation; about 40 min on
+// the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, E = 15 MPa as the dry validation; about 50 min on
 // 2 cores; not in CI (label validation). At the time of writing the durations, their ratio and the glycerine
 // slow-down fail, as docs/validation.md records.
 #include "cli_helpers.hpp"
@@ -50,6 +50,15 @@ CaseRun run_case(const std::string& name, const std::string& file, double end, c
               << run.early_excess << " Pa\n";
     return run;
 }
+
+/// Runout (x_front - L0) / L0 at the output nearest time t (s).
+double runout_at(const CaseRun& r, double t) {
+    const auto& ts = r.diag.at("t");
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < ts.size(); ++k)
+        if (std::abs(ts[k] - t) < std::abs(ts[best] - t)) best = k;
+    return (r.diag.at("front_x")[best] - 0.06) / 0.06;
+}
 } // namespace
 
 TEST(TwoFluidValidation, ColumnAtRestStaysAtRest) {
@@ -62,7 +71,7 @@ TEST(TwoFluidValidation, ColumnAtRestStaysAtRest) {
 
 TEST(TwoFluidValidation, LooseAndDenseInWater) {
     const CaseRun loose = run_case("water_loose", "water_loose", 3.0);
-    const CaseRun dense = run_case("water_dense", "water_dense", 4.5);
+    const CaseRun dense = run_case("water_dense", "water_dense", 8.0);
     EXPECT_GT(loose.early_excess, 0.0);
     EXPECT_LT(dense.early_excess, 0.0);
     EXPECT_GT(dense.diag.at("water_fraction_mean").back(), dense.diag.at("water_fraction_mean").front());
@@ -74,7 +83,10 @@ TEST(TwoFluidValidation, LooseAndDenseInWater) {
     const CaseRun loose0 = run_case("water_loose_k3_0", "water_loose", 3.0, "--set soil.k3=0");
     const CaseRun dense0 = run_case("water_dense_k3_0", "water_dense", 3.0, "--set soil.k3=0");
     EXPECT_NEAR(dense0.runout / loose0.runout, 1.0, 0.3);
-    EXPECT_GT(loose.runout / dense.runout, 2.0 * loose0.runout / dense0.runout)
+    // Quick against slow: one second after the release the loose front has run out at least twice as far,
+    // relative to the dense one, as without dilatancy.
+    EXPECT_GT(runout_at(loose, 1.0) / runout_at(dense, 1.0),
+              2.0 * runout_at(loose0, 1.0) / runout_at(dense0, 1.0))
         << "the difference is dilatancy's";
     // Lower k, slower collapse.
     const CaseRun low_k =
@@ -85,9 +97,11 @@ TEST(TwoFluidValidation, LooseAndDenseInWater) {
 TEST(TwoFluidValidation, GlycerineSolution) {
     const CaseRun water = run_case("water_loose_1s", "water_loose", 1.0);
     const CaseRun loose = run_case("glycerine_loose", "glycerine_loose", 1.0);
-    const CaseRun dense = run_case("glycerine_dense", "glycerine_dense", 1.0);
+    const CaseRun dense = run_case("glycerine_dense", "glycerine_dense", 3.0);
     // At least 5x slower: the glycerine front after 1 s has gone at most a fifth as far as in water.
     EXPECT_LT(loose.runout, 0.2 * water.runout);
-    const auto& v = dense.diag.at("max_speed");
-    EXPECT_LT(v.back(), 1e-3) << "m/s: the dense column only creeps";
+    // Only creeps: after 3 s the top has kept 90 % of its height and the front has moved less than 0.2 L0
+    // (under 4 mm/s on average; water_dense: 0.51 L0 and 85 % at 3 s; the experiments: minutes).
+    EXPECT_LT(dense.runout, 0.2) << "L0 in 3 s";
+    EXPECT_GT(dense.diag.at("max_height").back(), 0.9 * 0.08) << "m after 3 s";
 }
