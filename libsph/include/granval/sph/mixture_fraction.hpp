@@ -24,6 +24,23 @@ struct FractionSource {
     const CellList<2, Real>* cells;
 };
 
+/// sum_k W(|pos - x_k|) factor_k over one source. Candidates beyond the support (two thirds of them) are
+/// skipped before the kernel: W is 0 there.
+template <class Real, class Kernel>
+[[nodiscard]] Real kernel_sum(const Kernel& kernel, const Vec<2, Real>& pos,
+                              const FractionSource<Real>& src) {
+    const Real support2 = kernel.support() * kernel.support();
+    Real sum = 0;
+    src.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
+        for (std::size_t k = b; k < e; ++k) {
+            const Real dx = pos[0] - src.x[k], dy = pos[1] - src.y[k];
+            const Real r2 = dx * dx + dy * dy;
+            if (r2 < support2) sum += kernel.W(std::sqrt(r2)) * src.factor[k];
+        }
+    });
+    return sum;
+}
+
 /// phi_w at (xw, yw): soil factor = V_k, solid = V_k phi_k (0 where no soil is within the support).
 template <class Real, class Kernel>
 [[nodiscard]] Real wall_solid_fraction(const Kernel& kernel, Real xw, Real yw,
@@ -48,25 +65,10 @@ template <class Real, class Kernel>
                                      const FractionSource<Real>& water, const FractionSource<Real>& walls,
                                      Real wall_volume, Real floor) {
     const Vec<2, Real> pos{{xi, yi}};
-    // Candidates beyond the support (two thirds) are skipped before the kernel: W is 0 there.
     const Real support2 = kernel.support() * kernel.support();
-    Real phis = 0;
-    soil.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
-        for (std::size_t k = b; k < e; ++k) {
-            const Real dx = xi - soil.x[k], dy = yi - soil.y[k];
-            const Real r2 = dx * dx + dy * dy;
-            if (r2 < support2) phis += kernel.W(std::sqrt(r2)) * soil.factor[k];
-        }
-    });
+    Real phis = kernel_sum(kernel, pos, soil);
     if (!(phis > Real(0))) return Real(1);
-    Real norm = 0;
-    water.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
-        for (std::size_t j = b; j < e; ++j) {
-            const Real dx = xi - water.x[j], dy = yi - water.y[j];
-            const Real r2 = dx * dx + dy * dy;
-            if (r2 < support2) norm += kernel.W(std::sqrt(r2)) * water.factor[j];
-        }
-    });
+    Real norm = kernel_sum(kernel, pos, water);
     walls.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
         for (std::size_t w = b; w < e; ++w) {
             const Real dx = xi - walls.x[w], dy = yi - walls.y[w];
