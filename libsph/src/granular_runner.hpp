@@ -29,14 +29,11 @@ public:
     }
 
     RunSummary run() {
-        const auto start = std::chrono::steady_clock::now();
-        double wall_before = 0.0; // wall time of earlier sessions (resume)
-        std::size_t outputs_done = 0;
-        double next_output = 0.0;
+        RunClock clock;
         if (opt_.resume) {
             CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
             solver_.restore(ck);
-            restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
+            restore_bookkeeping(ck, clock, diagnostics_, probes_, profiles_);
             log("resuming at step " + std::to_string(solver_.steps()) +
                 ", t = " + config::format_real(solver_.time()) + " s");
         } else {
@@ -48,8 +45,8 @@ public:
             }
             solver_.release();
         }
-        if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
-        return time_loop(*this, solver_, spec_, opt_, outputs_done, next_output, wall_before, start);
+        if (spec_.write_particles) writer_.emplace(opt_.out_dir, clock.outputs);
+        return time_loop(*this, solver_, spec_, opt_, clock);
     }
 
 private:

@@ -159,18 +159,27 @@ void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t output
     ck.profile_front = profiles.front;
 }
 
+/// Where a run stands: outputs written, the next output time, the wall time of earlier sessions (resume) and
+/// when this session started. A fresh run starts at zero; restore_bookkeeping fills it on resume.
+struct RunClock {
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::size_t outputs = 0;
+    double next_output = 0.0;
+    double wall_before = 0.0;
+};
+
 /// The inverse of record_bookkeeping, on resume.
 template <class Checkpoint, class Recorder>
-void restore_bookkeeping(Checkpoint& ck, std::size_t& outputs, double& next_output, double& wall,
-                         TimeSeriesTable& diagnostics, TimeSeriesTable& probes, Recorder& profiles) {
+void restore_bookkeeping(Checkpoint& ck, RunClock& clock, TimeSeriesTable& diagnostics,
+                         TimeSeriesTable& probes, Recorder& profiles) {
     diagnostics.rows = std::move(ck.diagnostics);
     probes.rows = std::move(ck.probes);
     profiles.t = std::move(ck.profile_t);
     profiles.h = std::move(ck.profile_h);
     profiles.front = std::move(ck.profile_front);
-    outputs = ck.outputs;
-    next_output = ck.next_output;
-    wall = ck.wall_time;
+    clock.outputs = ck.outputs;
+    clock.next_output = ck.next_output;
+    clock.wall_before = ck.wall_time;
 }
 
 /// Particle-steps per second of one session of a run.
@@ -185,9 +194,12 @@ inline double particle_steps_rate(long steps, std::size_t particles, double sess
 /// finish(status, message, wall, steps_at_start, wall_before) and particles().
 template <class Owner, class Solver>
 RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const RunOptions& opt,
-                     std::size_t outputs_done, double next_output, double wall_before,
-                     std::chrono::steady_clock::time_point start) {
+                     const RunClock& clock) {
     using Real = std::decay_t<decltype(solver.last_dt())>;
+    std::size_t outputs_done = clock.outputs;
+    double next_output = clock.next_output;
+    const double wall_before = clock.wall_before;
+    const auto start = clock.start;
     Progress progress(opt.quiet, spec.end_time);
     auto wall_now = [&] {
         return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -16,16 +16,13 @@ public:
     }
 
     RunSummary run() {
-        const auto start = std::chrono::steady_clock::now();
-        double wall_before = 0.0; // wall time of earlier sessions (resume)
-        std::size_t outputs_done = 0;
-        double next_output = 0.0;
+        RunClock clock;
         if (opt_.resume) {
             CheckpointData<Dim, Real> ck = read_checkpoint<Dim, Real>(opt_.out_dir / "checkpoint.h5", cfg_);
             solver_.fluid() = std::move(ck.fluid);
             solver_.prepare_restart();
             solver_.set_time(ck.time, ck.steps);
-            restore_bookkeeping(ck, outputs_done, next_output, wall_before, diagnostics_, probes_, profiles_);
+            restore_bookkeeping(ck, clock, diagnostics_, probes_, profiles_);
             log("resuming at step " + std::to_string(ck.steps) + ", t = " + config::format_real(ck.time) +
                 " s");
         } else {
@@ -35,8 +32,8 @@ public:
                 solver_.relax(spec_.relaxation);
             }
         }
-        if (spec_.write_particles) writer_.emplace(opt_.out_dir, outputs_done);
-        return time_loop(*this, solver_, spec_, opt_, outputs_done, next_output, wall_before, start);
+        if (spec_.write_particles) writer_.emplace(opt_.out_dir, clock.outputs);
+        return time_loop(*this, solver_, spec_, opt_, clock);
     }
 
     std::size_t particles() const { return solver_.fluid().size(); }
