@@ -33,6 +33,7 @@ double profile_area(const ProfileSeries& s, std::size_t it) {
 CollapseDuration collapse_duration(const ProfileSeries& s, const CollapseDurationOptions& opt) {
     if (!(opt.interval > 0.0)) throw Error("collapse duration: interval must be > 0 s, got " + std::to_string(opt.interval));
     if (!(opt.threshold > 0.0)) throw Error("collapse duration: threshold must be > 0, got " + std::to_string(opt.threshold));
+    if (!(opt.min_quiet >= 0.0)) throw Error("collapse duration: min_quiet must be >= 0 s, got " + std::to_string(opt.min_quiet));
     CollapseDuration out{std::numeric_limits<double>::quiet_NaN(), {}, {}, 0.0};
     if (s.nt() == 0) return out;
     out.reference_area = (std::isfinite(s.column_height) && std::isfinite(s.column_length))
@@ -55,7 +56,7 @@ CollapseDuration collapse_duration(const ProfileSeries& s, const CollapseDuratio
     // The last time after which every change stays below the threshold.
     std::size_t k = out.change.size();
     while (k > 0 && out.change[k - 1] < opt.threshold) --k;
-    if (k < out.change.size()) out.duration = out.t[k];
+    if (k < out.change.size() && t_last - out.t[k] >= opt.min_quiet - 1e-12) out.duration = out.t[k];
     return out;
 }
 

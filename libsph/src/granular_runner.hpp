@@ -196,6 +196,7 @@ public: // the time loop's callbacks
            << ",\n  \"collapse_duration\": " << num(duration)
            << ",\n  \"collapse_threshold\": " << config::format_real(copt.threshold)
            << ",\n  \"collapse_interval\": " << config::format_real(copt.interval)
+           << ",\n  \"collapse_min_quiet\": " << config::format_real(copt.min_quiet)
            << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
            << ",\n  \"final_front\": " << num(front)
            << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)

@@ -64,3 +64,28 @@ TEST(CollapseDuration, StaticColumnIsOverAtOnce) {
     const auto r = granval::collapse_duration(relaxing_column(1e9, 1.0, 0.01));
     EXPECT_DOUBLE_EQ(r.duration, 0.0);
 }
+
+namespace {
+// A front of height 5 cm advancing at 0.1 m/s until t_stop, at rest after, sampled every 0.01 s to t_end.
+ProfileSeries front_stopping_at(double t_stop, double t_end) {
+    ProfileSeries s = relaxing_column(1e9, t_end, 0.01);
+    for (std::size_t it = 0; it < s.nt(); ++it)
+        for (std::size_t ix = 0; ix < s.nx(); ++ix)
+            s.h_at(it, ix) = s.x[ix] <= 0.06 + 0.1 * std::min(s.t[it], t_stop) ? 0.05 : 0.0;
+    return s;
+}
+} // namespace
+
+TEST(CollapseDuration, QuietOnlyAtTheEndOfTheSeriesIsNotSettled) {
+    // The front stops at 0.5 s: the change over the following 0.1 s drops below 1 % just before 0.5 s.
+    const auto long_enough = granval::collapse_duration(front_stopping_at(0.5, 1.0));
+    ASSERT_TRUE(std::isfinite(long_enough.duration));
+    EXPECT_NEAR(long_enough.duration, 0.49, 0.011);
+    // The same flow cut 0.15 s after it stops: only one quiet 0.1 s comparison fits, too short to say it is over.
+    const auto cut = granval::collapse_duration(front_stopping_at(0.5, 0.65));
+    EXPECT_TRUE(std::isnan(cut.duration)) << cut.duration;
+    // Asking for no quiet stretch restores the bare definition.
+    granval::CollapseDurationOptions bare;
+    bare.min_quiet = 0.0;
+    EXPECT_NEAR(granval::collapse_duration(front_stopping_at(0.5, 0.65), bare).duration, 0.49, 0.011);
+}

@@ -13,6 +13,11 @@ struct CollapseDurationOptions {
     /// "Negligible": the area swept between h(t) and h(t + interval), int |dh| dx, below this fraction of the
     /// initial column area H0 * L0 (H0, L0 from the series attributes, else from the first profile).
     double threshold = 0.01;
+    /// The quiet stretch must last this long up to the last profile of the series (s): a change that drops
+    /// below the threshold just before the series ends says nothing about whether the flow has stopped. With
+    /// the default (two intervals) the profile at the duration and two later, disjoint 0.1 s comparisons
+    /// are all quiet; otherwise the duration is NaN (not settled within the series).
+    double min_quiet = 0.2;
 };
 
 struct CollapseDuration {
@@ -23,7 +28,7 @@ struct CollapseDuration {
 };
 
 /// The first time t after which the relative change over `interval` stays below the threshold until the end
-/// of the series. Times of the series are used as they are (frame or output resolution); h(t + interval) is
+/// of the series, provided the series goes on for at least `min_quiet` after t. Times of the series are used as they are (frame or output resolution); h(t + interval) is
 /// interpolated linearly in time. NaN heights are skipped.
 CollapseDuration collapse_duration(const ProfileSeries& series, const CollapseDurationOptions& options = {});
 
