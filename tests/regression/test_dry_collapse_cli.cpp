@@ -54,6 +54,23 @@ TEST(DryCollapse, CoarseColumnA133RunsOutInsideTheBand) {
     EXPECT_EQ(diag.count("profile_change"), 1u);
 }
 
+TEST(DryCollapse, WideKernelSurvivesTheThinningSurface) {
+    // h = 2 dx at dx = 2.5 mm, to 0.3 s (35 s): the column's top-left corner thins out as it leaves the wall;
+    // without the density floor (kSoilDensityFloor, soil_solver.hpp) its density fell to 8 % of rho_0, its
+    // volume outweighed its neighbours' and the run blew up at t = 0.267 s (docs/validation.md).
+    const fs::path out = fresh_dir("dry_wide_kernel");
+    const Result r = run("simulate " + source("data/cases/dry_loose.toml") + " --out " + out.string() +
+                         " --dx 0.0025 --quiet --set output.particles=false --set soil.youngs_modulus=15e6"
+                         " --set sph.smoothing_ratio=2.0 --set sph.wall_layers=5 --set time.end=0.3"
+                         " --set output.interval=0.02");
+    ASSERT_EQ(r.code, 0) << r.output;
+    const std::string js = text_of(out / "run.json");
+    EXPECT_NE(js.find("\"status\": \"complete\""), std::string::npos) << js;
+    const auto diag = read_csv(out / "diagnostics.csv");
+    const auto& v = diag.at("max_speed");
+    EXPECT_LT(*std::max_element(v.begin(), v.end()), 1.5) << "m/s: a collapse of 8 cm, no particle thrown out";
+}
+
 TEST(DryCollapse, BadSoilInputFailsNamingTheKey) {
     const fs::path out = fresh_dir("dry_bad");
     const std::string c = "simulate " + source("data/cases/dry_loose.toml") + " --out " + out.string() + " --quiet ";

@@ -38,6 +38,12 @@ namespace granval::sph {
 /// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
 /// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
+/// Lowest soil density, as a fraction of the initial bulk density rho_s phi_0. The continuity equation thins out
+/// particles that leave the pile at a free surface (a top corner leaving the wall fell to 8 % of rho_0 by 0.26 s);
+/// their volume m/rho then outweighs their neighbours' in the velocity gradient and the stress blew up for any
+/// h >= 1.6 dx (docs/validation.md, dry resolution study). Grains in contact cannot be that loose: a particle below
+/// the floor is a dilute surface layer that the continuum does not describe, and it keeps the floor's volume.
+inline constexpr double kSoilDensityFloor = 0.5;
 
 /// Per-particle soil state that travels with the particles when the set is reordered.
 template <class Real>
@@ -190,6 +196,7 @@ public:
         velocity_gradient_and_density_rate();
         update_stress(dt);
         Integrator::drift_density(soil_, dt);
+        hold_density_floor();
     }
     /// Accelerations at the new state (with external_acceleration()), half kick, clock.
     void end_step(Real dt) {
@@ -397,6 +404,12 @@ private:
         extrapolate_soil_wall_state<Dim, Real>(
             kernel_, wall_, soil_, soil_cells_, state_.stress, gravity_, external_a_,
             SoilWallCondition<Real>{free_slip_, basal_tan_, gate_id0_}, wall_stress_, ghost_v_);
+    }
+
+    void hold_density_floor() {
+        const Real floor = static_cast<Real>(kSoilDensityFloor) * bulk_density_;
+        for (Real& rho : soil_.rho)
+            rho = std::max(rho, floor);
     }
 
     void velocity_gradient_and_density_rate() {
