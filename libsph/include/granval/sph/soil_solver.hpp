@@ -20,6 +20,7 @@
 #include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
+#include "granval/sph/models/artificial_stress.hpp"
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/neighbours.hpp"
@@ -52,21 +53,6 @@ struct SoilState {
     std::vector<Real> plastic_strain;       ///< accumulated plastic shear strain sqrt(J2(eps_p)), -
     std::vector<Real> solid_fraction;       ///< phi_s, the dilatancy state (constant for a fixed psi)
 };
-
-/// Artificial stress tensor R_i (Gray et al. 2001) of a stress sigma at density rho: only the tensile
-/// principal stresses contribute; zero for any compressive state.
-template <class Real>
-[[nodiscard]] SymTensor<2, Real> artificial_stress(const SymTensor<2, Real>& s, Real rho, Real epsilon) {
-    const Real mean = Real(0.5) * (s.xx + s.yy), half = Real(0.5) * (s.xx - s.yy);
-    const Real rad = std::sqrt(half * half + s.xy * s.xy);
-    const Real s1 = mean + rad, s2 = mean - rad;
-    const Real r1 = s1 > 0 ? -epsilon * s1 / (rho * rho) : Real(0);
-    const Real r2 = s2 > 0 ? -epsilon * s2 / (rho * rho) : Real(0);
-    if (r1 == Real(0) && r2 == Real(0)) return {};
-    const Real th = principal_angle(s);
-    const Real c = std::cos(th), sn = std::sin(th);
-    return {r1 * c * c + r2 * sn * sn, r1 * sn * sn + r2 * c * c, Real(0), (r1 - r2) * sn * c};
-}
 
 template <int Dim, class Real, class Kernel>
 class SoilSolver {
