@@ -68,7 +68,8 @@ TEST(DryCollapse, WideKernelSurvivesTheThinningSurface) {
     EXPECT_NE(js.find("\"status\": \"complete\""), std::string::npos) << js;
     const auto diag = read_csv(out / "diagnostics.csv");
     const auto& v = diag.at("max_speed");
-    EXPECT_LT(*std::max_element(v.begin(), v.end()), 1.5) << "m/s: a collapse of 8 cm, no particle thrown out";
+    EXPECT_LT(*std::max_element(v.begin(), v.end()), 1.5)
+        << "m/s: a collapse of 8 cm, no particle thrown out";
 }
 
 TEST(DryCollapse, BadSoilInputFailsNamingTheKey) {

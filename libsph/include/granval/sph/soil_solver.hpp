@@ -39,11 +39,12 @@ namespace granval::sph {
 /// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
 /// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
-/// Lowest soil density, as a fraction of the initial bulk density rho_s phi_0. The continuity equation thins out
-/// particles that leave the pile at a free surface (a top corner leaving the wall fell to 8 % of rho_0 by 0.26 s);
-/// their volume m/rho then outweighs their neighbours' in the velocity gradient and the stress blew up for any
-/// h >= 1.6 dx (docs/validation.md, dry resolution study). Grains in contact cannot be that loose: a particle below
-/// the floor is a dilute surface layer that the continuum does not describe, and it keeps the floor's volume.
+/// Lowest soil density, as a fraction of the initial bulk density rho_s phi_0. The continuity equation thins
+/// out particles that leave the pile at a free surface (a top corner leaving the wall fell to 8 % of rho_0 by
+/// 0.26 s); their volume m/rho then outweighs their neighbours' in the velocity gradient and the stress blew
+/// up for any h >= 1.6 dx (docs/validation.md, dry resolution study). Grains in contact cannot be that loose:
+/// a particle below the floor is a dilute surface layer that the continuum does not describe, and it keeps
+/// the floor's volume.
 inline constexpr double kSoilDensityFloor = 0.5;
 
 /// Per-particle soil state that travels with the particles when the set is reordered.
