@@ -275,7 +275,8 @@ public:
         for (int d = 0; d < Dim; ++d)
             ck.fields["soil_external_a" + std::to_string(d)] =
                 std::vector<double>(external_a_[d].begin(), external_a_[d].end());
-        ck.fields["soil_gate"] = {gate_in_place_ ? 1.0 : 0.0, gate_lifting_ ? 1.0 : 0.0};
+        ck.fields["soil_gate"] = {gate_in_place_ ? 1.0 : 0.0, gate_lifting_ ? 1.0 : 0.0,
+                                  static_cast<double>(gate_id0_)};
         ck.fields["soil_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_)};
     }
 
@@ -315,9 +316,10 @@ public:
                 for (double a : it->second)
                     external_a_[d].push_back(static_cast<Real>(a));
         }
-        const auto& gate = field("soil_gate", 2);
+        const auto& gate = field("soil_gate", 3);
         gate_in_place_ = gate[0] != 0.0;
         gate_lifting_ = gate[1] != 0.0;
+        gate_id0_ = static_cast<std::int64_t>(gate[2]); // tells the floor and side walls from the gate
         const auto& clock = field("soil_clock", 3);
         time_ = clock[0];
         steps_ = static_cast<long>(clock[1]);
