@@ -65,6 +65,12 @@ const config::Schema& case_schema() {
                .doc = "Coulomb friction angle of the floor (free-slip floor, shear stress capped at tan(phi_b) |sigma_yy|); "
                       "0 = the floor follows soil.wall_condition", .default_value = 0.0, .min = 0.0, .max = 90.0,
                .max_exclusive = true});
+        s.add({.key = "soil.floor_friction", .kind = Kind::Boolean,
+               .doc = "the floor resists each soil particle's slip with at least Coulomb friction, tan(phi_b) (or "
+                      "tan(theta) on a no-slip floor) times the normal force it exerts on it, also where the "
+                      "particle's stress is zero (a thinned toe at the tension cut-off); free-slip floors: none "
+                      "(soil_wall_boundary.hpp, docs/models.md)",
+               .default_value = true});
         s.add({.key = "soil.dilatancy_model", .kind = Kind::Choice,
                .doc = "fixed: soil.dilatancy_angle throughout; critical_state: psi from the solid fraction, tan psi = "
                       "K3 (phi - phi_eq), phi evolving with the shear (Wang et al. 2017 Eqs. 8-11, docs/models.md); "
@@ -219,6 +225,7 @@ CaseSpec resolve_case(const config::Config& c) {
     so.artificial_stress = c.real("soil.artificial_stress");
     so.wall_condition = c.string("soil.wall_condition");
     so.basal_friction = c.real("soil.basal_friction");
+    so.floor_friction = c.boolean("soil.floor_friction");
     so.dilatancy_model = c.string("soil.dilatancy_model");
     so.plastic_potential = c.string("soil.plastic_potential");
     so.equilibrium_solid_fraction = c.real("soil.equilibrium_solid_fraction");

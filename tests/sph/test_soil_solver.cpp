@@ -3,9 +3,9 @@
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/soil_solver.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
+#include <numbers>
 
 using namespace granval;
 using namespace granval::sph;
@@ -197,4 +197,92 @@ TEST(SoilSolver, CriticalStateSolidFractionRelaxesTowardsEquilibrium) {
     EXPECT_GE(lo, 0.58) << "never passes phi_eq";
     EXPECT_LE(hi, 0.60);
     EXPECT_LT(lo, 0.60 - 1e-4) << "sheared particles dilated";
+}
+
+namespace {
+/// A row of soil grains on the floor, `spacing` apart, sliding at v0 + stretch (x - x_first) with zero
+/// stress; returns each grain's (distance slid, final speed) after `duration`, by id.
+std::vector<std::pair<double, double>> slide(const std::vector<std::string>& sets, double spacing, double v0,
+                                             double stretch, double duration) {
+    std::vector<std::string> all{"soil.youngs_modulus=1e6", "soil.column_length=0.032",
+                                 "soil.column_height=0.004", "gate.present=false"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    Solver solver(soil_case(all));
+    solver.initialise();
+    auto& s = solver.soil();
+    std::vector<double> x0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        s.x[0][i] = 0.05 + spacing * static_cast<double>(i);
+        s.v[0][i] = v0 + stretch * spacing * static_cast<double>(i);
+        x0.push_back(s.x[0][i]);
+        solver.state().stress[i] = {};
+    }
+    solver.refresh();
+    while (solver.time() < duration)
+        solver.step(duration - solver.time());
+    std::vector<std::pair<double, double>> out(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const auto k = static_cast<std::size_t>(s.id[i]);
+        out[k] = {s.x[0][i] - x0[k], std::hypot(s.v[0][i], s.v[1][i])};
+    }
+    return out;
+}
+} // namespace
+
+TEST(SoilSolver, GrainsSlidingOnAFrictionalFloorStopAfterTheirCoulombDistance) {
+    // Stress-free grains sliding at v0 on a floor of friction angle phi_b stop after v0^2 / (2 tan(phi_b) g);
+    // before the Coulomb floor friction the basal option let them slide 2.4-3.4x as far (some still moving).
+    const double v0 = 0.3, g = 9.81;
+    const double coulomb = v0 * v0 / (2.0 * std::tan(10.0 * std::numbers::pi / 180.0) * g); // 26.0 mm
+    for (const auto& [d, v] : slide({"soil.basal_friction=10"}, 0.012, v0, 0.0, 0.3)) {
+        EXPECT_NEAR(d, coulomb, 0.05 * coulomb);
+        EXPECT_LT(v, 1e-3);
+    }
+    double farthest = 0.0;
+    for (const auto& [d, v] :
+         slide({"soil.basal_friction=10", "soil.floor_friction=false"}, 0.012, v0, 0.0, 0.3))
+        farthest = std::max(farthest, d);
+    EXPECT_GT(farthest, 2.0 * coulomb) << "the capped wall shear stress alone resists much less";
+}
+
+TEST(SoilSolver, NoSlipFloorStopsGrainsWithinTheGrainsOwnFriction) {
+    // A no-slip floor resists at least with tan(theta) (theta = 25 deg: 9.8 mm from 0.3 m/s), also a
+    // stretched row at the tension cut-off; a free-slip floor lets them slide on.
+    const double v0 = 0.3, g = 9.81, mu = std::tan(25.0 * std::numbers::pi / 180.0);
+    for (const double stretch : {0.0, 10.0})
+        for (const auto& [d, v] : slide({}, stretch > 0.0 ? 0.004 : 0.012, v0, stretch, 0.2)) {
+            const double v_start = v0 + stretch * 0.028; // the fastest grain of the stretched row
+            EXPECT_LE(d, v_start * v_start / (2.0 * mu * g) * 1.05) << "stretch " << stretch;
+            EXPECT_LT(v, 1e-3) << "stretch " << stretch;
+        }
+    for (const auto& [d, v] : slide({"soil.wall_condition=free_slip"}, 0.012, v0, 0.0, 0.1)) {
+        EXPECT_GT(d, 0.99 * v0 * 0.1);
+        EXPECT_GT(v, 0.99 * v0);
+    }
+}
+
+TEST(SoilWallBoundary, CoulombFloorFrictionCompletesTheResistanceWithoutReversingTheSlip) {
+    const double mu = 0.5, dt = 1e-4;
+    // sliding +x, the floor resists 1 m/s^2 of the Coulomb 5 m/s^2: 4 more against the slip
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(0.2, -1.0, 10.0, mu, dt), -4.0);
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(-0.2, 1.0, 10.0, mu, dt), 4.0); // mirrored
+    // the floor already resists more than Coulomb, or pulls the particle down rather than holding it up
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(0.2, -6.0, 10.0, mu, dt), 0.0);
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(0.2, 0.0, -10.0, mu, dt), 0.0);
+    // at rest: nothing added, the stress-borne traction stays as it is
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(0.0, 3.0, 10.0, mu, dt), 0.0);
+    // almost stopped: at most |v| / dt, so this step brings it to rest rather than backwards
+    EXPECT_DOUBLE_EQ(coulomb_floor_friction(1e-5, 0.0, 10.0, mu, dt), -0.1);
+    // the coefficient of a case: tan(phi_b), tan(theta) on a no-slip floor, none on a free-slip one
+    SoilSpec s;
+    s.friction_angle = 25.0;
+    EXPECT_NEAR(floor_friction_coefficient(s), std::tan(25.0 * std::numbers::pi / 180.0), 1e-15);
+    s.basal_friction = 10.0;
+    EXPECT_NEAR(floor_friction_coefficient(s), std::tan(10.0 * std::numbers::pi / 180.0), 1e-15);
+    s.basal_friction = 0.0;
+    s.wall_condition = "free_slip";
+    EXPECT_EQ(floor_friction_coefficient(s), 0.0);
+    s.wall_condition = "no_slip";
+    s.floor_friction = false;
+    EXPECT_EQ(floor_friction_coefficient(s), 0.0);
 }

@@ -27,6 +27,7 @@ struct SoilSpec {
     double artificial_viscosity = 0.1, artificial_stress = 0.3;  ///< -, -
     std::string wall_condition = "no_slip";
     double basal_friction = 0; ///< deg, 0 = none
+    bool floor_friction = true;            ///< Coulomb friction of the floor on every soil particle near it
     std::string dilatancy_model = "fixed"; ///< "fixed" or "critical_state"
     std::string plastic_potential = "eq8"; ///< "eq3" (Eq. 3 as printed) or "eq8" (dilates at Eq. 8's rate)
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;

@@ -16,7 +16,8 @@
 //                      (tension), 0 otherwise; f_ij = W(r_ij)/W(dx), n = 4 (Gray, Monaghan & Swift 2001,
 //                      Comput. Methods Appl. Mech. Eng. 190, 6641, Eqs. 4.12-4.16; Bui et al. 2008 Eq. 40)
 // Walls (soil_wall_boundary.hpp) carry the extrapolated soil stress, the fixed mass rho_s,bulk dx^2 and a
-// ghost velocity (no-slip, free-slip, or a frictional floor).
+// ghost velocity (no-slip, free-slip, or a frictional floor); the floor's share of a particle's wall force
+// is completed to Coulomb friction where it resists a slip less (coulomb_floor_friction).
 #include "granval/core/error.hpp"
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
@@ -32,6 +33,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace granval::sph {
@@ -74,6 +76,7 @@ public:
           buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
           free_slip_(c.soil.wall_condition == "free_slip"),
           basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
+          floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
           dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
                                                         static_cast<Real>(c.soil.k3))) {
@@ -172,6 +175,7 @@ public:
     // soil's last acceleration must include the buoyancy computed from the new water pressure.
     /// Half kick, drift (and a lifted gate), cell list of the soil (reorders the soil and its state).
     void begin_step(Real dt) {
+        step_dt_ = dt;
         Integrator::kick(soil_, Real(0.5) * dt);
         Integrator::drift_positions(soil_, dt);
         if (gate_lifting_) move_gate(dt);
@@ -324,6 +328,7 @@ public:
         time_ = clock[0];
         steps_ = static_cast<long>(clock[1]);
         last_dt_ = static_cast<Real>(clock[2]);
+        step_dt_ = last_dt_;
         build_soil_cells();
         wall_cells_.build(grid_, wall_);
     }
@@ -509,7 +514,9 @@ private:
             }
             soil_.p[i] = mean_pressure(sig);
         }
+        wall_floor_.resize(nw);
         for (std::size_t w = 0; w < nw; ++w) {
+            wall_floor_[w] = wall_.x[1][w] < Real(0) && wall_.id[w] < gate_id0_ ? Real(1) : Real(0);
             const Real inv2 = Real(1) / (wall_.rho[w] * wall_.rho[w]);
             wall_sr_[0][w] = inv2 * wall_stress_[w].xx;
             wall_sr_[1][w] = inv2 * wall_stress_[w].yy;
@@ -522,16 +529,17 @@ private:
                        rhoi = soil_.rho[i];
             const Real Sxx = soil_sr_[0][i], Syy = soil_sr_[1][i], Sxy = soil_sr_[2][i];
             const Real Rxx = soil_sr_[3][i], Ryy = soil_sr_[4][i], Rxy = soil_sr_[5][i];
-            Real ax = 0, ay = 0;
+            Real ax = 0, ay = 0, floor_x = 0, floor_y = 0;
             // momentum of the candidates [b, e) of one source set (v: the soil's, or the walls' ghost
-            // velocity)
-            auto range = [&](std::size_t b, std::size_t e, const Real* sx, const Real* sy, const Real* svx,
-                             const Real* svy, const Real* sm, const Real* srho,
+            // velocity); with the walls' floor flags, also the floor's share of it
+            auto range = [&](auto walls, std::size_t b, std::size_t e, const Real* sx, const Real* sy,
+                             const Real* svx, const Real* svy, const Real* sm, const Real* srho,
                              const std::array<std::vector<Real>, 6>& sr) {
                 const Real *const sxx = sr[0].data(), *const syy = sr[1].data(), *const sxy = sr[2].data();
                 const Real *const rxx = sr[3].data(), *const ryy = sr[4].data(), *const rxy = sr[5].data();
-                Real sum_x = 0, sum_y = 0;
-#pragma omp simd reduction(+ : sum_x, sum_y)
+                [[maybe_unused]] const Real* const on_floor = wall_floor_.data();
+                Real sum_x = 0, sum_y = 0, sum_fx = 0, sum_fy = 0;
+#pragma omp simd reduction(+ : sum_x, sum_y, sum_fx, sum_fy)
                 for (std::size_t j = b; j < e; ++j) {
                     const Real dx = xi - sx[j], dy = yi - sy[j];
                     const Real r2 = dx * dx + dy * dy;
@@ -544,21 +552,29 @@ private:
                     const Real tyy = Syy + syy[j] + f4 * (Ryy + ryy[j]) - pi;
                     const Real txy = Sxy + sxy[j] + f4 * (Rxy + rxy[j]);
                     const Real mF = sm[j] * kernel_.F(r);
-                    sum_x += mF * (txx * dx + txy * dy);
-                    sum_y += mF * (txy * dx + tyy * dy);
+                    const Real fx = mF * (txx * dx + txy * dy), fy = mF * (txy * dx + tyy * dy);
+                    sum_x += fx;
+                    sum_y += fy;
+                    if constexpr (decltype(walls)::value) {
+                        sum_fx += on_floor[j] * fx;
+                        sum_fy += on_floor[j] * fy;
+                    }
                 }
                 ax += sum_x;
                 ay += sum_y;
+                floor_x += sum_fx;
+                floor_y += sum_fy;
             };
             const Vec<Dim, Real> pos{{xi, yi}};
             soil_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                range(b, e, soil_.x[0].data(), soil_.x[1].data(), soil_.v[0].data(), soil_.v[1].data(),
-                      soil_.m.data(), soil_.rho.data(), soil_sr_);
+                range(std::false_type{}, b, e, soil_.x[0].data(), soil_.x[1].data(), soil_.v[0].data(),
+                      soil_.v[1].data(), soil_.m.data(), soil_.rho.data(), soil_sr_);
             });
             wall_cells_.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-                range(b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(), ghost_v_[1].data(),
-                      wall_.m.data(), wall_.rho.data(), wall_sr_);
+                range(std::true_type{}, b, e, wall_.x[0].data(), wall_.x[1].data(), ghost_v_[0].data(),
+                      ghost_v_[1].data(), wall_.m.data(), wall_.rho.data(), wall_sr_);
             });
+            ax += coulomb_floor_friction(vxi, floor_x, floor_y, floor_tan_, step_dt_);
             soil_.a[0][i] = ax + gravity_[0] + (external_a_[0].empty() ? Real(0) : external_a_[0][i]);
             soil_.a[1][i] = ay + gravity_[1] + (external_a_[1].empty() ? Real(0) : external_a_[1][i]);
         }
@@ -573,6 +589,7 @@ private:
                             ///< weight), else 1
     bool free_slip_;
     Real basal_tan_;
+    Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     bool critical_state_;
     CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;
@@ -585,6 +602,7 @@ private:
     std::vector<VelocityGradient<2, Real>> L_;
     std::array<std::vector<Real>, Dim> external_a_;
     std::vector<Real> soil_volume_, wall_volume_; ///< m / rho, per step
+    std::vector<Real> wall_floor_;                ///< 1 for floor wall particles, else 0, per step
     std::array<std::vector<Real>, 6> soil_sr_,
         wall_sr_; ///< sigma/rho^2 (xx, yy, xy) and R (xx, yy, xy), per step
     CellList<Dim, Real> soil_cells_, wall_cells_;
@@ -593,6 +611,7 @@ private:
     double time_ = 0.0;
     long steps_ = 0;
     Real last_dt_ = 0;
+    Real step_dt_ = 0; ///< the step in progress (caps the floor friction so it cannot reverse a slip)
 };
 
 } // namespace granval::sph

@@ -10,7 +10,12 @@
 //   the wall plane (tangential kept, normal reversed, moving with the wall's normal speed) with the wall
 //   shear stress mirrored (-sigma_xy).
 // A basal Coulomb friction angle phi_b makes the floor free-slip with its shear stress capped at
-// tan(phi_b) |sigma_yy| (an approximation of a frictional base; docs/validation.md).
+// tan(phi_b) |sigma_yy|. Coulomb floor friction (soil.floor_friction, on by default): the floor's share of
+// a sliding particle's wall force is completed to kinetic Coulomb friction, mu = tan(phi_b), or tan(theta) on
+// a no-slip floor (a rough base of the same grains is no weaker than the grains' own friction), where the
+// extrapolated stress resists the slip less; particles at the tension cut-off carry no stress and would
+// otherwise slide on the floor without friction (docs/models.md, docs/validation.md).
+#include "granval/sph/case.hpp"
 #include "granval/sph/models/stress.hpp"
 #include "granval/sph/neighbours.hpp"
 
@@ -18,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace granval::sph {
@@ -33,6 +39,31 @@ struct SoilWallCondition {
     Real basal_tan = 0;        ///< tan(phi_b) of a frictional floor; 0 = the floor follows free_slip
     std::int64_t gate_id0 = 0; ///< wall particles with id >= gate_id0 belong to the gate (facing -x)
 };
+
+/// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
+/// on a no-slip floor; 0 (none) on a free-slip floor without basal friction or with floor_friction off.
+[[nodiscard]] inline double floor_friction_coefficient(const SoilSpec& s) {
+    const double deg = std::numbers::pi / 180.0;
+    if (!s.floor_friction) return 0.0;
+    if (s.basal_friction > 0.0) return std::tan(s.basal_friction * deg);
+    return s.wall_condition == "free_slip" ? 0.0 : std::tan(s.friction_angle * deg);
+}
+
+/// Kinetic Coulomb friction of the floor (at rest) on one soil particle sliding at vx: (fx, fy) is the floor
+/// wall particles' share of its acceleration, fy > 0 the normal acceleration the floor gives (for a basal
+/// particle it carries the weight of the pile above). Where the floor resists the slip with less than
+/// mu fy, the difference is added against the slip, at most |vx| / dt so that friction cannot reverse the
+/// slip within a step of dt. Returns what to add to the particle's a_x. The floor's own tangential force is
+/// never removed, so a particle at rest keeps the stress-borne traction that holds it.
+template <class Real>
+[[nodiscard]] Real coulomb_floor_friction(Real vx, Real fx, Real fy, Real mu, Real dt) {
+    if (!(mu > Real(0)) || !(fy > Real(0)) || vx == Real(0)) return Real(0);
+    const Real s = vx > Real(0) ? Real(1) : Real(-1);
+    const Real missing = mu * fy + s * fx; // Coulomb minus the resistance the floor gives already
+    if (!(missing > Real(0))) return Real(0);
+    const Real cap = dt > Real(0) ? std::abs(vx) / dt : missing;
+    return -s * std::min(missing, cap);
+}
 
 /// Wall normal pointing into the tank: floor (y < 0), left wall (x < 0), right wall, gate facing -x.
 template <int Dim, class Real>
