@@ -23,6 +23,36 @@ double height_at_time(const ProfileSeries& s, double tq, std::size_t ix) {
 
 } // namespace
 
+double front_at_thickness(const ProfileSeries& s, std::size_t it, double thickness, double max_gap) {
+    if (!(thickness > 0.0))
+        throw Error("front at thickness: thickness must be > 0 m, got " + std::to_string(thickness));
+    if (!(max_gap >= 0.0))
+        throw Error("front at thickness: max_gap must be >= 0 m, got " + std::to_string(max_gap));
+    if (it >= s.nt())
+        throw Error("front at thickness: profile " + std::to_string(it) + " of " + std::to_string(s.nt()));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const auto n = static_cast<std::ptrdiff_t>(s.nx());
+    if (n == 0) return nan;
+    const int dir = s.flow_direction >= 0 ? 1 : -1;
+    std::ptrdiff_t k = 0; // the sample nearest the gate
+    for (std::ptrdiff_t i = 1; i < n; ++i)
+        if (std::abs(s.x[static_cast<std::size_t>(i)] - s.gate_x) <
+            std::abs(s.x[static_cast<std::size_t>(k)] - s.gate_x))
+            k = i;
+    auto h = [&](std::ptrdiff_t i) { return finite_or_zero(s.h_at(it, static_cast<std::size_t>(i))); };
+    auto x = [&](std::ptrdiff_t i) { return s.x[static_cast<std::size_t>(i)]; };
+    if (h(k) < thickness) return nan;
+    std::ptrdiff_t last = k;
+    for (std::ptrdiff_t i = k + dir; i >= 0 && i < n; i += dir) {
+        if (std::abs(x(i) - x(last)) > max_gap + std::abs(x(i) - x(i - dir)) + 1e-12) break; // gap too long
+        if (h(i) >= thickness) last = i;
+    }
+    const std::ptrdiff_t next = last + dir;
+    if (next < 0 || next >= n) return x(last);
+    const double w = (h(last) - thickness) / (h(last) - h(next)); // h(next) < thickness <= h(last)
+    return x(last) + w * (x(next) - x(last));
+}
+
 double profile_area(const ProfileSeries& s, std::size_t it) {
     double area = 0.0;
     for (std::size_t ix = 1; ix < s.nx(); ++ix)

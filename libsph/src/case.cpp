@@ -162,6 +162,11 @@ const config::Schema& case_schema() {
                .default_value = true});
         s.add({.key = "output.profile_dx", .kind = Kind::Real, .unit = "m",
                .doc = "spacing of the x grid of profiles.h5; 0 = sph.dx", .default_value = 0.0, .min = 0.0});
+        s.add({.key = "output.front_thickness", .kind = Kind::Real, .unit = "m",
+               .doc = "granular runs: also write to run.json the runout where the final deposit thins to this "
+                      "thickness (runout_at_thickness: the same physical edge at every resolution, docs/formats.md); "
+                      "0 = not written",
+               .default_value = 0.0, .min = 0.0});
         s.add({.key = "output.probes", .kind = Kind::PointList, .unit = "m",
                .doc = "points [[x, y], ...] where pressure is sampled at every output (probes.csv)",
                .default_value = std::vector<double>{}});
@@ -317,6 +322,7 @@ CaseSpec resolve_case(const config::Config& c) {
     s.output_interval = c.real("output.interval");
     s.write_particles = c.boolean("output.particles");
     s.profile_dx = c.real("output.profile_dx") > 0 ? c.real("output.profile_dx") : s.dx;
+    s.front_thickness = c.real("output.front_thickness");
     s.checkpoint_interval = c.real("output.checkpoint_interval");
     s.probes = c.list("output.probes");
     for (std::size_t i = 0; i + 1 < s.probes.size(); i += 2)

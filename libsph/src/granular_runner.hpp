@@ -200,11 +200,23 @@ public: // the time loop's callbacks
            << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
            << ",\n  \"final_front\": " << num(front)
            << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)
-           << ",\n  \"final_height\": " << num(hfinal / L0) << ",\n  \"precision\": \"" << spec_.precision
-           << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \"" << GRANVAL_VERSION
-           << "\"\n}\n";
+           << ",\n  \"final_height\": " << num(hfinal / L0) << thickness_json() << ",\n  \"precision\": \""
+           << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \""
+           << GRANVAL_VERSION << "\"\n}\n";
         write_text_atomic(opt_.out_dir / "run.json", js.str());
         return sum;
+    }
+
+    /// run.json's front_thickness and runout_at_thickness (output.front_thickness > 0): the final deposit's
+    /// edge where it thins to that thickness, gaps of at most 2 dx as the contract's front.
+    std::string thickness_json() const {
+        if (!(spec_.front_thickness > 0.0) || profiles_.t.empty()) return {};
+        const ProfileSeries ps = profiles();
+        const double edge = front_at_thickness(ps, ps.nt() - 1, spec_.front_thickness, 2.0 * spec_.dx);
+        const double r = (edge - spec_.gate_x) / spec_.soil.column_length;
+        return ",\n  \"front_thickness\": " + config::format_real(spec_.front_thickness) +
+               ",\n  \"runout_at_thickness\": " +
+               (std::isfinite(r) ? config::format_real(r) : std::string("null"));
     }
 
     /// run.json entries of the pore water (submerged cases).

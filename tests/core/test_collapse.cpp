@@ -1,4 +1,5 @@
 #include "granval/core/collapse.hpp"
+#include "granval/core/error.hpp"
 
 #include <gtest/gtest.h>
 
@@ -88,4 +89,35 @@ TEST(CollapseDuration, QuietOnlyAtTheEndOfTheSeriesIsNotSettled) {
     granval::CollapseDurationOptions bare;
     bare.min_quiet = 0.0;
     EXPECT_NEAR(granval::collapse_duration(front_stopping_at(0.5, 0.65), bare).duration, 0.49, 0.011);
+}
+
+TEST(FrontAtThickness, FindsWhereAWedgeThinsToTheThicknessAndStopsAtLongGaps) {
+    // A deposit h = 0.04 (1 - x / 0.2) from a gate at 0.06 m: h reaches 5 mm at x = 0.175 m exactly.
+    ProfileSeries s;
+    for (int i = 0; i <= 100; ++i)
+        s.x.push_back(0.003 * i);
+    s.t = {0.0};
+    s.gate_x = 0.06;
+    for (double x : s.x)
+        s.h.push_back(std::max(0.0, 0.04 * (1.0 - x / 0.2)));
+    s.front = {0.2};
+    EXPECT_NEAR(granval::front_at_thickness(s, 0, 0.005, 0.006), 0.175, 1e-12);
+    EXPECT_NEAR(granval::front_at_thickness(s, 0, 0.02, 0.006), 0.1, 1e-12);
+    // a patch past a gap of two thin samples (6 mm) is joined with max_gap = 6 mm, not with 5 mm
+    ProfileSeries patchy = s;
+    for (std::size_t i = 0; i < s.nx(); ++i)
+        patchy.h[i] = s.x[i] <= 0.0901 ? 0.01 : (std::abs(s.x[i] - 0.099) < 1e-9 ? 0.01 : 0.0);
+    EXPECT_NEAR(granval::front_at_thickness(patchy, 0, 0.005, 0.006), 0.099 + 0.0015, 1e-9);
+    EXPECT_NEAR(granval::front_at_thickness(patchy, 0, 0.005, 0.005), 0.090 + 0.0015, 1e-9);
+    // flowing towards -x from a gate at 0.24 m: the mirror image
+    ProfileSeries mirrored = s;
+    mirrored.flow_direction = -1;
+    mirrored.gate_x = 0.24;
+    for (std::size_t i = 0; i < s.nx(); ++i)
+        mirrored.h[i] = s.h[s.nx() - 1 - i];
+    EXPECT_NEAR(granval::front_at_thickness(mirrored, 0, 0.005, 0.006), 0.3 - 0.175, 1e-12);
+    // thinner than the thickness at the gate: no deposit edge; bad arguments name themselves
+    EXPECT_TRUE(std::isnan(granval::front_at_thickness(s, 0, 0.05, 0.006)));
+    EXPECT_THROW((void)granval::front_at_thickness(s, 0, 0.0, 0.006), granval::Error);
+    EXPECT_THROW((void)granval::front_at_thickness(s, 1, 0.005, 0.006), granval::Error);
 }

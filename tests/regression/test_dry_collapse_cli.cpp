@@ -24,9 +24,10 @@ TEST(DryCollapse, CoarseColumnA133RunsOutInsideTheBand) {
     // dx = 5 mm (12 x 16 particles), E = 15 MPa (a tenth of Table I, so the elastic time step is 3.2x longer;
     // docs/validation.md gives the E = 150 MPa figures too), to t = 0.8 s: 50 s on a busy core.
     const fs::path out = fresh_dir("dry_a133");
-    const Result r = run("simulate " + source("data/cases/dry_loose.toml") + " --out " + out.string() +
-                         " --dx 0.005 --quiet --set output.particles=false --set soil.youngs_modulus=15e6"
-                         " --set time.end=0.8 --set output.interval=0.02");
+    const Result r =
+        run("simulate " + source("data/cases/dry_loose.toml") + " --out " + out.string() +
+            " --dx 0.005 --quiet --set output.particles=false --set soil.youngs_modulus=15e6"
+            " --set time.end=0.8 --set output.interval=0.02 --set output.front_thickness=0.0075");
     ASSERT_EQ(r.code, 0) << r.output;
     const granval::ProfileSeries p = granval::read_profile_series(out / "profiles.h5");
     const double L0 = 0.06;
@@ -40,13 +41,22 @@ TEST(DryCollapse, CoarseColumnA133RunsOutInsideTheBand) {
     RecordProperty("runout", std::to_string(runout));
     RecordProperty("final_height", std::to_string(hmax / L0));
     // Band: the published laws at a = 1.33 span 1.2 a = 1.60 (Lube) to 1.8 a = 2.40 (Lajeunesse); widened by
-    // 15 % that is [1.36, 2.76]. Recorded for this run (docs/validation.md): 2.51, H_inf/L0 = 0.88, 0.42 s.
+    // 15 % that is [1.36, 2.76]. Recorded for this run (docs/validation.md): 2.01, H_inf/L0 = 0.93, 0.36 s.
     EXPECT_GE(runout, 1.36);
     EXPECT_LE(runout, 2.76);
     EXPECT_GT(hmax / L0, 0.7);
     EXPECT_LT(hmax / L0, 1.33);
     const std::string js = text_of(out / "run.json");
     EXPECT_NE(js.find("\"phase\": \"soil\""), std::string::npos);
+    // The deposit's edge at 7.5 mm (run.json, output.front_thickness): the library's reading of profiles.h5,
+    // inside the deposit, behind the contract's front (h of one particle).
+    const auto at = js.find("\"runout_at_thickness\": ");
+    ASSERT_NE(at, std::string::npos) << js;
+    const double thick = std::stod(js.substr(at + 23));
+    const double edge = granval::front_at_thickness(p, last, 0.0075, 0.01);
+    EXPECT_NEAR(thick, (edge - L0) / L0, 1e-6);
+    EXPECT_GT(thick, 0.5);
+    EXPECT_LE(thick, runout + 1e-9);
     const double duration = granval::collapse_duration(p).duration;
     EXPECT_TRUE(std::isfinite(duration));
     EXPECT_NEAR(duration, 0.48, 0.25 * 0.48) << "the paper's loose dry collapse is over within 0.48 s";

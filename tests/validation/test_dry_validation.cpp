@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 struct Deposit {
     double runout, height, duration;
+    double runout_5mm; ///< (L - L0)/L0 where the deposit thins to 5 mm (front_at_thickness)
 };
 
 /// Runs a case at dx with extra --set options; (L_inf - L0)/L0, H_inf/L0 and the collapse duration.
@@ -29,9 +30,11 @@ Deposit run_case(const std::string& name, const std::string& file, double dx, co
     const double L0 = p.column_length;
     double hmax = 0.0;
     for (std::size_t k = 0; k < p.x.size(); ++k) hmax = std::max(hmax, p.h_at(p.t.size() - 1, k));
-    const Deposit d{(p.front.back() - p.gate_x) / L0, hmax / L0, granval::collapse_duration(p).duration};
-    std::cout << name << ": (L_inf - L0)/L0 = " << d.runout << ", H_inf/L0 = " << d.height << ", duration "
-              << d.duration << " s\n";
+    const double edge = granval::front_at_thickness(p, p.t.size() - 1, 0.005, 2.0 * dx);
+    const Deposit d{(p.front.back() - p.gate_x) / L0, hmax / L0, granval::collapse_duration(p).duration,
+                    (edge - p.gate_x) / L0};
+    std::cout << name << ": (L_inf - L0)/L0 = " << d.runout << " (where 5 mm thick: " << d.runout_5mm
+              << "), H_inf/L0 = " << d.height << ", duration " << d.duration << " s\n";
     return d;
 }
 
@@ -69,5 +72,11 @@ TEST(DryValidation, CollapseDurationsOfThePaper) {
 TEST(DryValidation, RunoutConvergesWithResolution) {
     const Deposit coarse = run_case("dry_val_dx5", "dry_loose.toml", 0.005, kE15);
     const Deposit fine = run_case("dry_val_dx2.5", "dry_loose.toml", 0.0025, kE15);
+    // The target, on the contract's front (where the deposit is one particle thick). The deposit's
+    // edge at a fixed 5 mm is printed beside it (docs/validation.md: 6 % after session 6, the contract's 19
+    // %).
     EXPECT_LE(std::abs(fine.runout - coarse.runout) / fine.runout, 0.05);
+    std::cout << "runout change dx 5 -> 2.5 mm: contract front "
+              << (fine.runout - coarse.runout) / fine.runout << ", where 5 mm thick "
+              << (fine.runout_5mm - coarse.runout_5mm) / fine.runout_5mm << "\n";
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Collapse duration as Wang et al. 2017 (Phys. Fluids 29, 103307, Sec. III) define it: the collapse is over
 // when "the difference of the profiles between consecutive 0.1 s is negligible". Implemented once here, used
-// by the solver's diagnostics and by compare.
+// by the solver's diagnostics and by compare; and the deposit's edge at a given thickness.
 #include "granval/core/profile_series.hpp"
 
 #include <vector>
@@ -31,6 +31,14 @@ struct CollapseDuration {
 /// of the series, provided the series goes on for at least `min_quiet` after t. Times of the series are used as they are (frame or output resolution); h(t + interval) is
 /// interpolated linearly in time. NaN heights are skipped.
 CollapseDuration collapse_duration(const ProfileSeries& series, const CollapseDurationOptions& options = {});
+
+/// The deposit's edge at a given thickness: from the gate (gate_x) along flow_direction, the farthest point
+/// of profile it where h reaches `thickness`, found through samples with h >= thickness and gaps (runs of
+/// thinner samples) of at most `max_gap` (m), located between the last such sample and the next one by linear
+/// interpolation of h. NaN when the profile is thinner than `thickness` at the gate. Unlike the contract's
+/// front (h about one particle spacing, or a few grains on camera) it can be held at the same physical
+/// thickness when resolutions or instruments are compared (docs/validation.md, dry resolution study).
+double front_at_thickness(const ProfileSeries& series, std::size_t it, double thickness, double max_gap);
 
 /// Area under profile it (trapezoidal, NaN treated as 0), m^2.
 double profile_area(const ProfileSeries& series, std::size_t it);

@@ -67,6 +67,7 @@ struct CaseSpec {
     int wall_layers, threads;
     // time and output
     double end_time, relaxation, output_interval, profile_dx, checkpoint_interval;
+    double front_thickness = 0; ///< m, run.json's runout_at_thickness; 0 = none
     bool write_particles;
     std::vector<double> probes; ///< m, x0, y0, x1, y1, ...
     double gate_x;              ///< m, column face for runout (the water or soil column's right edge)
