@@ -26,6 +26,7 @@
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/setup.hpp"
+#include "granval/sph/soil_state.hpp"
 #include "granval/sph/soil_wall_boundary.hpp"
 #include "granval/sph/time_step.hpp"
 
@@ -48,14 +49,6 @@ inline constexpr std::size_t kSoilParallelThreshold = 2048;
 /// a particle below the floor is a dilute surface layer that the continuum does not describe, and it keeps
 /// the floor's volume.
 inline constexpr double kSoilDensityFloor = 0.5;
-
-/// Per-particle soil state that travels with the particles when the set is reordered.
-template <class Real>
-struct SoilState {
-    std::vector<SymTensor<2, Real>> stress; ///< Pa, tension positive
-    std::vector<Real> plastic_strain;       ///< accumulated plastic shear strain sqrt(J2(eps_p)), -
-    std::vector<Real> solid_fraction;       ///< phi_s, the dilatancy state (constant for a fixed psi)
-};
 
 template <int Dim, class Real, class Kernel>
 class SoilSolver {
@@ -369,29 +362,13 @@ private:
         const std::vector<std::int64_t> before = soil_.id;
         soil_cells_.build(grid_, soil_);
         if (before == soil_.id) return;
-        std::vector<std::size_t> where(soil_.size());
-        const auto max_id = static_cast<std::size_t>(*std::max_element(before.begin(), before.end()));
-        std::vector<std::size_t> slot(max_id + 1);
-        for (std::size_t k = 0; k < before.size(); ++k)
-            slot[static_cast<std::size_t>(before[k])] = k;
-        SoilState<Real> next;
-        next.stress.resize(soil_.size());
-        next.plastic_strain.resize(soil_.size());
-        next.solid_fraction.resize(soil_.size());
-        for (std::size_t i = 0; i < soil_.size(); ++i) {
-            const std::size_t k = slot[static_cast<std::size_t>(soil_.id[i])];
-            next.stress[i] = state_.stress[k];
-            next.plastic_strain[i] = state_.plastic_strain[k];
-            next.solid_fraction[i] = state_.solid_fraction[k];
-        }
-        state_ = std::move(next);
+        const std::vector<std::size_t> from = old_index_by_id(before, soil_.id);
+        state_.stress = gathered(state_.stress, from);
+        state_.plastic_strain = gathered(state_.plastic_strain, from);
+        state_.solid_fraction = gathered(state_.solid_fraction, from);
         if (!external_a_[0].empty())
-            for (int d = 0; d < Dim; ++d) {
-                std::vector<Real> moved(soil_.size());
-                for (std::size_t i = 0; i < soil_.size(); ++i)
-                    moved[i] = external_a_[d][slot[static_cast<std::size_t>(soil_.id[i])]];
-                external_a_[d] = std::move(moved);
-            }
+            for (int d = 0; d < Dim; ++d)
+                external_a_[d] = gathered(external_a_[d], from);
     }
 
     void extrapolate_wall_state() {
