@@ -164,9 +164,11 @@ public: // the time loop's callbacks
             particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
         double duration = std::nan("");
         CollapseDurationOptions copt;
+        std::string thickness;
         if (profiles_.t.size() >= 2) {
             const ProfileSeries ps = profiles();
             write_profile_series(opt_.out_dir / "profiles.h5", ps);
+            thickness = thickness_json(ps);
             const CollapseDuration cd = collapse_duration(ps, copt);
             duration = cd.duration;
             // The running change measure of the duration into diagnostics (NaN where t + interval is past the
@@ -200,7 +202,7 @@ public: // the time loop's callbacks
            << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
            << ",\n  \"final_front\": " << num(front)
            << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)
-           << ",\n  \"final_height\": " << num(hfinal / L0) << thickness_json() << ",\n  \"precision\": \""
+           << ",\n  \"final_height\": " << num(hfinal / L0) << thickness << ",\n  \"precision\": \""
            << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \""
            << GRANVAL_VERSION << "\"\n}\n";
         write_text_atomic(opt_.out_dir / "run.json", js.str());
@@ -209,9 +211,8 @@ public: // the time loop's callbacks
 
     /// run.json's front_thickness and runout_at_thickness (output.front_thickness > 0): the final deposit's
     /// edge where it thins to that thickness, gaps of at most 2 dx as the contract's front.
-    std::string thickness_json() const {
-        if (!(spec_.front_thickness > 0.0) || profiles_.t.empty()) return {};
-        const ProfileSeries ps = profiles();
+    std::string thickness_json(const ProfileSeries& ps) const {
+        if (!(spec_.front_thickness > 0.0)) return {};
         const double edge = front_at_thickness(ps, ps.nt() - 1, spec_.front_thickness, 2.0 * spec_.dx);
         const double r = (edge - spec_.gate_x) / spec_.soil.column_length;
         return ",\n  \"front_thickness\": " + config::format_real(spec_.front_thickness) +

@@ -50,9 +50,10 @@ TEST(DryCollapse, CoarseColumnA133RunsOutInsideTheBand) {
     EXPECT_NE(js.find("\"phase\": \"soil\""), std::string::npos);
     // The deposit's edge at 7.5 mm (run.json, output.front_thickness): the library's reading of profiles.h5,
     // inside the deposit, behind the contract's front (h of one particle).
-    const auto at = js.find("\"runout_at_thickness\": ");
+    const std::string key = "\"runout_at_thickness\": ";
+    const auto at = js.find(key);
     ASSERT_NE(at, std::string::npos) << js;
-    const double thick = std::stod(js.substr(at + 23));
+    const double thick = std::stod(js.substr(at + key.size()));
     const double edge = granval::front_at_thickness(p, last, 0.0075, 0.01);
     EXPECT_NEAR(thick, (edge - L0) / L0, 1e-6);
     EXPECT_GT(thick, 0.5);

@@ -493,7 +493,7 @@ private:
         }
         wall_floor_.resize(nw);
         for (std::size_t w = 0; w < nw; ++w) {
-            wall_floor_[w] = wall_.x[1][w] < Real(0) && wall_.id[w] < gate_id0_ ? Real(1) : Real(0);
+            wall_floor_[w] = is_soil_floor(wall_, w, gate_id0_) ? Real(1) : Real(0);
             const Real inv2 = Real(1) / (wall_.rho[w] * wall_.rho[w]);
             wall_sr_[0][w] = inv2 * wall_stress_[w].xx;
             wall_sr_[1][w] = inv2 * wall_stress_[w].yy;

@@ -76,6 +76,13 @@ template <int Dim, class Real>
     return {{Real(-1), Real(0)}};
 }
 
+/// Whether wall particle w is part of the floor (below y = 0 and not the gate): the particles whose normal is
+/// +y, which the basal friction and the Coulomb floor friction act through.
+template <int Dim, class Real>
+[[nodiscard]] bool is_soil_floor(const ParticleSet<Dim, Real>& wall, std::size_t w, std::int64_t gate_id0) {
+    return wall.id[w] < gate_id0 && wall.x[1][w] < Real(0);
+}
+
 /// Fills wall_stress and ghost_v (one per wall particle) from the soil next to each wall particle.
 /// `external_a` is empty or one acceleration per soil particle (indexed like `soil`).
 template <int Dim, class Real, class Kernel>
@@ -126,7 +133,7 @@ void extrapolate_soil_wall_state(const Kernel& kernel, const ParticleSet<Dim, Re
                 vt[d] = sum_v[d] / sum_w;
         }
         const Vec<Dim, Real> n = soil_wall_normal(wall, w, condition.gate_id0);
-        const bool floor = n[1] > Real(0.5) && wall.id[w] < condition.gate_id0;
+        const bool floor = is_soil_floor(wall, w, condition.gate_id0);
         const bool frictional_floor = floor && condition.basal_tan > Real(0);
         Vec<Dim, Real> vw;
         for (int d = 0; d < Dim; ++d)
