@@ -28,8 +28,13 @@ target_compile_options(granval_warnings INTERFACE
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation (GCC bug 105329).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 add_library(granval_optim INTERFACE)
+# -fno-trapping-math: GCC turns the kernels' clamp max(0, 1 - q/2)^n into a branch around the product and,
+# under the default -ftrapping-math, may not if-convert it (the product could raise a floating-point
+# exception the branch avoided), so the `omp simd` pair loops stay scalar on every target without AVX-512's
+# masked arithmetic (AVX2, SSE): 3.9x slower water steps on a Zen 3 (docs/benchmarks.md). granval never
+# traps on floating-point exceptions (NaNs are caught by checking the fields), so nothing is lost.
 target_compile_options(granval_optim INTERFACE
-  $<$<CONFIG:Release>:-O3 -fno-math-errno>
+  $<$<CONFIG:Release>:-O3 -fno-math-errno -fno-trapping-math>
   $<$<BOOL:${GRANVAL_NATIVE}>:-march=native>)
 
 # The HDF5 C library as one imported target.
