@@ -82,6 +82,11 @@ const config::Schema& case_schema() {
                       "skeleton then dilates 18 sin psi times the shear rate of Eq. 8); eq8 = tan(psi) / 6 (dilates at "
                       "Eq. 8's rate, tan psi times that shear rate; docs/models.md)",
                .default_value = std::string("eq8"), .choices = {"eq8", "eq3"}});
+        s.add({.key = "soil.dilatancy_fraction", .kind = Kind::Choice,
+               .doc = "the phi of tan psi = K3 (phi - phi_eq) (critical_state): state = phi of Eq. (8), relaxing with the "
+                      "plastic shear whether or not the skeleton's volume changes; packing = the skeleton's packing "
+                      "rho / rho~_s, which changes only as fast as the pore water can drain (docs/models.md)",
+               .default_value = std::string("state"), .choices = {"state", "packing"}});
         s.add({.key = "soil.equilibrium_solid_fraction", .kind = Kind::Real, .unit = "-",
                .doc = "critical-state solid fraction phi_eq (Table I: 0.58)", .default_value = 0.58, .min = 0.0, .max = 1.0,
                .min_exclusive = true, .max_exclusive = true});
@@ -233,6 +238,7 @@ CaseSpec resolve_case(const config::Config& c) {
     so.floor_friction = c.boolean("soil.floor_friction");
     so.dilatancy_model = c.string("soil.dilatancy_model");
     so.plastic_potential = c.string("soil.plastic_potential");
+    so.dilatancy_fraction = c.string("soil.dilatancy_fraction");
     so.equilibrium_solid_fraction = c.real("soil.equilibrium_solid_fraction");
     so.k3 = c.real("soil.k3");
     s.gate.present = so.present && c.boolean("gate.present");

@@ -18,8 +18,9 @@ public:
         diagnostics_.columns = {"step",      "t",       "dt",         "kinetic_energy",
                                 "max_speed", "front_x", "max_height", "profile_change"};
         if constexpr (kTwoFluid) {
-            for (const char* c : {"excess_pore_pressure_min", "excess_pore_pressure_max",
-                                  "excess_pore_pressure_mean", "water_fraction_mean", "water_kinetic_energy"})
+            for (const char* c :
+                 {"excess_pore_pressure_min", "excess_pore_pressure_max", "excess_pore_pressure_mean",
+                  "water_fraction_mean", "water_kinetic_energy", "soil_packing_median"})
                 diagnostics_.columns.emplace_back(c);
             probes_.columns = {"t"};
             for (std::size_t k = 0; k + 1 < spec.probes.size(); k += 2)
@@ -101,7 +102,7 @@ public: // the time loop's callbacks
         if constexpr (kTwoFluid) {
             const PorePressureSummary pp = solver_.pore_pressure_summary();
             row.insert(row.end(), {pp.excess_min, pp.excess_max, pp.excess_mean, pp.fluid_fraction_mean,
-                                   kinetic_energy_and_max_speed(solver_.water()).first});
+                                   kinetic_energy_and_max_speed(solver_.water()).first, pp.packing_median});
             if (!spec_.probes.empty()) {
                 std::vector<double> prow{solver_.time()};
                 for (std::size_t k = 0; k + 1 < spec_.probes.size(); k += 2)

@@ -106,7 +106,7 @@ struct ProfileRecorder {
         s.provenance["dx"] = config::format_real(spec.dx);
         s.provenance["version"] = GRANVAL_VERSION;
         s.provenance["definition"] =
-            "h = top of the highest " + phase + " particle (y + dx/2) per bin; docs/formats.md";
+            "h = bin mean of the silhouette of the " + phase + " particles' dx squares; docs/formats.md";
         return s;
     }
 };

@@ -286,3 +286,55 @@ TEST(SoilWallBoundary, CoulombFloorFrictionCompletesTheResistanceWithoutReversin
     s.floor_friction = false;
     EXPECT_EQ(floor_friction_coefficient(s), 0.0);
 }
+
+TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquationEight) {
+    // soil.dilatancy_fraction = packing: psi comes from rho / rho~_s, which changes only with the skeleton's
+    // volume; the state of Eq. (8) relaxes with the plastic shear whatever the volume does (in water, where
+    // drainage holds the volume, the two part: two_fluid_solver.hpp, docs/models.md section 3).
+    auto loose = [](const std::string& mode) {
+        return soil_case({"soil.youngs_modulus=1e6", "soil.dilatancy_model=critical_state",
+                          "soil.initial_solid_fraction=0.55", "soil.equilibrium_solid_fraction=0.58",
+                          "soil.dilatancy_fraction=" + mode});
+    };
+    const double grains = 2500.0;
+    {
+        Solver packing(loose("packing"));
+        packing.initialise();
+        auto& s = packing.soil();
+        s.rho[0] = 0.57 * grains; // compacted part of the way
+        s.rho[1] = 0.40 * grains; // thinned at the tension cut-off: reads as the loosest packing, 0.55
+        s.rho[2] = 0.62 * grains; // denser than phi_eq: reads as phi_eq (Eq. 8's phi never passes it)
+        packing.state().solid_fraction[0] = 0.58; // the state has relaxed; the packing decides
+        EXPECT_NEAR(packing.dilatancy_fraction(0), 0.57, 1e-12);
+        EXPECT_NEAR(packing.dilatancy_fraction(1), 0.55, 1e-12);
+        EXPECT_NEAR(packing.dilatancy_fraction(2), 0.58, 1e-12);
+
+        Solver state(loose("state"));
+        state.initialise();
+        state.soil().rho[0] = 0.57 * grains;
+        state.state().solid_fraction[0] = 0.575;
+        EXPECT_NEAR(state.dilatancy_fraction(0), 0.575, 1e-12) << "the default reads the state of Eq. (8)";
+    }
+    // Dry, i.e. drained: the eq8 potential makes the skeleton's volume follow Eq. (8), so where the column
+    // shears its packing compacts as the state does.
+    Solver packing(loose("packing"));
+    packing.initialise();
+    packing.release();
+    while (packing.time() < 0.05)
+        packing.step(0.05 - packing.time());
+    const auto& s = packing.soil();
+    double dpacking = 0, dstate = 0;
+    int sheared = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (packing.state().plastic_strain[i] < 0.05) continue;
+        ++sheared;
+        dpacking += s.rho[i] / grains - 0.55;
+        dstate += packing.state().solid_fraction[i] - 0.55;
+    }
+    ASSERT_GT(sheared, 10);
+    // Measured: +0.0047 against the state's +0.0115 (dx = 4 mm, 0.05 s): SPH continuity also thins the
+    // stretched flow, so the packing lags the state even drained, but it compacts.
+    EXPECT_GT(dpacking / sheared, 0.002)
+        << "the sheared skeleton compacted (state: " << dstate / sheared << ")";
+    EXPECT_GT(dstate, dpacking);
+}

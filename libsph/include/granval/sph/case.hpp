@@ -30,6 +30,8 @@ struct SoilSpec {
     bool floor_friction = true;            ///< Coulomb friction of the floor on every soil particle near it
     std::string dilatancy_model = "fixed"; ///< "fixed" or "critical_state"
     std::string plastic_potential = "eq8"; ///< "eq3" (Eq. 3 as printed) or "eq8" (dilates at Eq. 8's rate)
+    std::string dilatancy_fraction =
+        "state"; ///< phi of Eq. (10): "state" (Eq. 8) or "packing" (rho / rho~_s)
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;
 };
 

@@ -71,6 +71,10 @@ public:
           basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
+          packing_dilatancy_(c.soil.dilatancy_fraction == "packing"),
+          packing_lo_(static_cast<Real>(std::min(c.soil.solid_fraction, c.soil.equilibrium_solid_fraction))),
+          packing_hi_(static_cast<Real>(std::max(c.soil.solid_fraction, c.soil.equilibrium_solid_fraction))),
+          inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
           dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
                                                         static_cast<Real>(c.soil.k3))) {
         criteria_.cfl = static_cast<Real>(c.cfl);
@@ -236,6 +240,14 @@ public:
     [[nodiscard]] const Set& soil() const { return soil_; }
     [[nodiscard]] const Set& wall() const { return wall_; }
     [[nodiscard]] const SoilState<Real>& state() const { return state_; }
+    /// The phi of Eq. (10) for particle i: the state of Eq. (8), or (soil.dilatancy_fraction = packing) the
+    /// packing rho_i / rho~_s the skeleton really has, within the bounds Eq. (8)'s phi keeps (between the
+    /// initial packing and phi_eq), so a particle thinned at the tension cut-off reads as the loosest
+    /// packing.
+    [[nodiscard]] Real dilatancy_fraction(std::size_t i) const {
+        if (!packing_dilatancy_) return state_.solid_fraction[i];
+        return std::clamp(soil_.rho[i] * inv_grain_density_, packing_lo_, packing_hi_);
+    }
     [[nodiscard]] SoilState<Real>& state() { return state_; }
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
     /// The soil's cell list of the current step (valid after begin_step()).
@@ -445,7 +457,7 @@ private:
             // Critical state: this particle's psi from its phi (Eq. 10), theta + psi in the yield function
             // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8).
             const FlowAngles<Real> angles =
-                critical_state_ ? dilatancy_.angles(state_.solid_fraction[i], model_.friction_angle)
+                critical_state_ ? dilatancy_.angles(dilatancy_fraction(i), model_.friction_angle)
                                 : model_.angles();
             const StressUpdate<Real> u = model_.update(state_.stress[i], L_[i], dt, angles);
             state_.stress[i] = u.stress;
@@ -568,6 +580,8 @@ private:
     Real basal_tan_;
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     bool critical_state_;
+    bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
+    Real packing_lo_, packing_hi_, inv_grain_density_;
     CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;
     TimeStepCriteria<Real> criteria_;

@@ -72,6 +72,7 @@ namespace granval::sph {
 struct PorePressureSummary {
     double excess_min = 0, excess_max = 0, excess_mean = 0; ///< Pa
     double fluid_fraction_mean = 1;                         ///< -
+    double packing_median = 0; ///< median over the soil particles of the packing rho_k / rho~_s, -
     std::size_t particles = 0;                              ///< water particles counted as inside
 };
 
@@ -198,6 +199,16 @@ public:
         if (s.particles > 0) {
             s.excess_mean = sum_p / static_cast<double>(s.particles);
             s.fluid_fraction_mean = sum_phi / static_cast<double>(s.particles);
+        }
+        // The bulk's compaction or dilation: the spreading column's thinned edges move the mean phi_l of the
+        // water inside the mass the other way, the median packing of the grains is robust to them.
+        std::vector<double> packing(soil_.soil().size());
+        for (std::size_t k = 0; k < packing.size(); ++k)
+            packing[k] = static_cast<double>(soil_.soil().rho[k] / grain_density_);
+        if (!packing.empty()) {
+            const auto mid = packing.begin() + static_cast<std::ptrdiff_t>(packing.size() / 2);
+            std::nth_element(packing.begin(), mid, packing.end());
+            s.packing_median = *mid;
         }
         return s;
     }
