@@ -72,8 +72,7 @@ public:
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
           packing_dilatancy_(c.soil.dilatancy_fraction == "packing"),
-          packing_lo_(static_cast<Real>(std::min(c.soil.solid_fraction, c.soil.equilibrium_solid_fraction))),
-          packing_hi_(static_cast<Real>(std::max(c.soil.solid_fraction, c.soil.equilibrium_solid_fraction))),
+          initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
           inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
           dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
                                                         static_cast<Real>(c.soil.k3))) {
@@ -240,13 +239,11 @@ public:
     [[nodiscard]] const Set& soil() const { return soil_; }
     [[nodiscard]] const Set& wall() const { return wall_; }
     [[nodiscard]] const SoilState<Real>& state() const { return state_; }
-    /// The phi of Eq. (10) for particle i: the state of Eq. (8), or (soil.dilatancy_fraction = packing) the
-    /// packing rho_i / rho~_s the skeleton really has, within the bounds Eq. (8)'s phi keeps (between the
-    /// initial packing and phi_eq), so a particle thinned at the tension cut-off reads as the loosest
-    /// packing.
+    /// The phi of Eq. (10) for particle i: the state of Eq. (8), or its packing (soil.dilatancy_fraction).
     [[nodiscard]] Real dilatancy_fraction(std::size_t i) const {
-        if (!packing_dilatancy_) return state_.solid_fraction[i];
-        return std::clamp(soil_.rho[i] * inv_grain_density_, packing_lo_, packing_hi_);
+        return packing_dilatancy_
+                   ? dilatancy_.bounded_packing(soil_.rho[i] * inv_grain_density_, initial_packing_)
+                   : state_.solid_fraction[i];
     }
     [[nodiscard]] SoilState<Real>& state() { return state_; }
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
@@ -581,7 +578,7 @@ private:
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     bool critical_state_;
     bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
-    Real packing_lo_, packing_hi_, inv_grain_density_;
+    Real initial_packing_, inv_grain_density_;
     CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;
     TimeStepCriteria<Real> criteria_;

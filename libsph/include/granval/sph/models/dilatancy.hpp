@@ -48,6 +48,12 @@ struct CriticalStateDilatancy {
 
     /// Eq. (10).
     [[nodiscard]] constexpr Real tan_dilatancy(Real phi) const { return k3 * (phi - phi_eq); }
+    /// The phi of Eq. (10) read from a skeleton's packing rho / rho~_s (soil.dilatancy_fraction = packing,
+    /// docs/models.md sec. 3), bounded to the range Eq. (8)'s phi keeps: between the initial packing phi_0
+    /// and phi_eq (a particle thinned at the tension cut-off reads as the loosest packing).
+    [[nodiscard]] constexpr Real bounded_packing(Real packing, Real phi_0) const {
+        return std::clamp(packing, std::min(phi_0, phi_eq), std::max(phi_0, phi_eq));
+    }
     /// psi (rad) from Eq. (10).
     [[nodiscard]] Real dilatancy_angle(Real phi) const { return std::atan(tan_dilatancy(phi)); }
     /// The angles of this particle for the Drucker-Prager update: theta + psi in the yield function (Eq. 11),
