@@ -74,17 +74,20 @@ TYPED_TEST(KernelTest, FIsTheRadialDerivativeOverR) {
     }
 }
 
-TYPED_TEST(KernelTest, GradientFactorIsFToRounding) {
+TYPED_TEST(KernelTest, EvaluatorIsWAndFToRounding) {
     using Real = decltype(TypeParam{}.h);
     const TypeParam k{Real(0.02)};
-    const auto gradient = k.gradient_factor();
+    const auto e = k.evaluator();
     const double eps = std::is_same_v<Real, float> ? 1e-6 : 1e-14;
     for (int i = 0; i <= 230; ++i) {
         const Real r = static_cast<Real>(0.01 * i) * k.h; // past the support: both are exactly 0
-        const double f = static_cast<double>(k.F(r)), g = static_cast<double>(gradient(r));
+        const double f = static_cast<double>(k.F(r)), g = static_cast<double>(e.F(r));
+        const double w = static_cast<double>(k.W(r)), v = static_cast<double>(e.W(r));
         EXPECT_NEAR(g, f, 8 * eps * std::abs(static_cast<double>(k.F(Real(0))))) << "r/h = " << 0.01 * i;
+        EXPECT_NEAR(v, w, 8 * eps * static_cast<double>(k.W(Real(0)))) << "r/h = " << 0.01 * i;
         if (r >= k.support()) {
             EXPECT_EQ(g, 0.0);
+            EXPECT_EQ(v, 0.0);
         }
     }
 }

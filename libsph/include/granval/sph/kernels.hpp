@@ -32,18 +32,24 @@ struct WendlandC2 {
         const Real a = std::max(Real(0), Real(1) - Real(0.5) * q);
         return sigma() * Real(-5) * a * a * a / (h * h);
     }
-    /// F(r) with 1/h and sigma * -5 / h^2 taken out of the pair loop: the same function without its two
-    /// divisions per call, equal to F to rounding. Pair loops evaluate it for every candidate, and the
-    /// divisions were the slowest instructions there.
-    struct GradientFactor {
-        Real inv_h, coefficient;
-        [[nodiscard]] constexpr Real operator()(Real r) const {
+    /// W and F with 1/h and the normalisations taken out of the pair loop: the same functions without their
+    /// divisions, equal to W and F to rounding, held by value. Pair loops evaluate them for every candidate;
+    /// the divisions were the slowest instructions there, and through a reference to the kernel the
+    /// compiler must reload h after every store of the loop (it may alias), so it cannot hoist them itself.
+    struct Evaluator {
+        Real inv_h, w_coefficient, f_coefficient;
+        [[nodiscard]] constexpr Real W(Real r) const {
+            const Real q = r * inv_h;
+            const Real a = std::max(Real(0), Real(1) - Real(0.5) * q);
+            return w_coefficient * ((a * a) * (a * a)) * (Real(2) * q + Real(1));
+        }
+        [[nodiscard]] constexpr Real F(Real r) const {
             const Real a = std::max(Real(0), Real(1) - Real(0.5) * (r * inv_h));
-            return coefficient * (a * a * a);
+            return f_coefficient * (a * a * a);
         }
     };
-    [[nodiscard]] constexpr GradientFactor gradient_factor() const {
-        return {Real(1) / h, sigma() * Real(-5) / (h * h)};
+    [[nodiscard]] constexpr Evaluator evaluator() const {
+        return {Real(1) / h, sigma(), sigma() * Real(-5) / (h * h)};
     }
 };
 
@@ -74,12 +80,24 @@ struct CubicSpline {
         const Real outer = sigma() * Real(-0.75) * b * b / (std::max(q, Real(1)) * h * h);
         return q < Real(1) ? inner : outer;
     }
-    /// F itself (same interface as WendlandC2::gradient_factor).
-    struct GradientFactor {
-        const CubicSpline* kernel;
-        [[nodiscard]] constexpr Real operator()(Real r) const { return kernel->F(r); }
+    /// W and F without divisions but the one F needs beyond q = 1 (WendlandC2::Evaluator says why).
+    struct Evaluator {
+        Real inv_h, w_coefficient, f_coefficient;
+        [[nodiscard]] constexpr Real W(Real r) const {
+            const Real q = r * inv_h;
+            const Real b = std::max(Real(0), Real(2) - q);
+            const Real inner = w_coefficient * (Real(1) - Real(1.5) * q * q + Real(0.75) * q * q * q);
+            return q < Real(1) ? inner : w_coefficient * Real(0.25) * b * b * b;
+        }
+        [[nodiscard]] constexpr Real F(Real r) const {
+            const Real q = r * inv_h;
+            const Real b = std::max(Real(0), Real(2) - q);
+            const Real inner = f_coefficient * (Real(-3) + Real(2.25) * q);
+            const Real outer = f_coefficient * Real(-0.75) * b * b / std::max(q, Real(1));
+            return q < Real(1) ? inner : outer;
+        }
     };
-    [[nodiscard]] constexpr GradientFactor gradient_factor() const { return {this}; }
+    [[nodiscard]] constexpr Evaluator evaluator() const { return {Real(1) / h, sigma(), sigma() / (h * h)}; }
 };
 
 } // namespace granval::sph

@@ -10,75 +10,100 @@
 // (phi_l) and tank walls (phi_w); from: soil, water and walls. Per particle, so the callers' loops run in
 // parallel with any schedule.
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/pair_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace granval::sph {
 
-/// One source set of the interpolation: positions, a per-particle factor (its meaning given by the caller)
-/// and the cell list.
+/// One source set of the interpolation: positions, a per-particle factor (its meaning given by the caller),
+/// the set's size and its cell list.
 template <class Real>
 struct FractionSource {
     const Real *x, *y, *factor;
+    std::size_t size;
     const CellList<2, Real>* cells;
 };
 
-/// sum_k W(|pos - x_k|) factor_k over one source. Candidates beyond the support (two thirds of them) are
-/// skipped before the kernel: W is 0 there.
-template <class Real, class Kernel>
-[[nodiscard]] Real kernel_sum(const Kernel& kernel, const Vec<2, Real>& pos,
-                              const FractionSource<Real>& src) {
-    const Real support2 = kernel.support() * kernel.support();
-    Real sum = 0;
-    src.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
-        for (std::size_t k = b; k < e; ++k) {
-            const Real dx = pos[0] - src.x[k], dy = pos[1] - src.y[k];
-            const Real r2 = dx * dx + dy * dy;
-            if (r2 < support2) sum += kernel.W(std::sqrt(r2)) * src.factor[k];
-        }
-    });
-    return sum;
+namespace detail {
+/// What a kernel_sum_block adds besides sum_k W_k a_k: nothing, sum_k W_k b_k, or sum_k W_k.
+enum class SecondSum { None, Field, Weight };
+
+/// One lane block (pair_blocks.hpp) of sum_k W_k a_k and the second sum; the arrays start at the block's
+/// first candidate. W is 0 beyond the support (the clamp of the kernel).
+template <SecondSum B, class Real, class Evaluator, class Lanes>
+inline void kernel_sum_block(const Evaluator kernel_at, Real xi, Real yi, Lanes lanes, const Real* sx,
+                             const Real* sy, const Real* a, const Real* b, int first, int last, Real* acc_a,
+                             Real* acc_b) {
+#pragma omp simd
+    for (int l = 0; l < decltype(lanes)::value; ++l) {
+        const Real dx = xi - sx[l], dy = yi - sy[l];
+        const Real wk = kernel_at.W(std::sqrt(dx * dx + dy * dy));
+        const Real w = l >= first && l < last ? wk : Real(0);
+        acc_a[l] += w * a[l];
+        if constexpr (B == SecondSum::Field) acc_b[l] += w * b[l];
+        if constexpr (B == SecondSum::Weight) acc_b[l] += w;
+    }
 }
 
-/// phi_w at (xw, yw): soil factor = V_k, solid = V_k phi_k (0 where no soil is within the support).
-template <class Real, class Kernel>
-[[nodiscard]] Real wall_solid_fraction(const Kernel& kernel, Real xw, Real yw,
-                                       const FractionSource<Real>& soil, const Real* solid) {
-    Real sw = 0, sp = 0;
-    soil.cells->for_each_range({{xw, yw}}, [&](std::size_t b, std::size_t e) {
-        for (std::size_t k = b; k < e; ++k) {
-            const Real dx = xw - soil.x[k], dy = yw - soil.y[k];
-            const Real wk = kernel.W(std::sqrt(dx * dx + dy * dy));
-            sw += wk * soil.factor[k];
-            sp += wk * solid[k];
-        }
+/// sum_k W(|x_i - x_k|) factor_k over one source, and sum_k W b_k (b = nullptr: sum_k W) into *sum_b when
+/// sum_b is given.
+template <class Real, class Evaluator>
+inline Real kernel_sums(const Evaluator& kernel_at, Real xi, Real yi, const FractionSource<Real>& src,
+                        std::type_identity_t<const Real*> b = nullptr,
+                        std::type_identity_t<Real*> sum_b = nullptr) {
+    constexpr std::size_t W = kPairLanes<Real>;
+    alignas(64) Real acc_a[W] = {};
+    alignas(64) Real acc_b[W] = {};
+    src.cells->for_each_range({{xi, yi}}, [&](std::size_t begin, std::size_t end) {
+        for_each_block<Real>(begin, end, src.size, [&](auto lanes, std::size_t start, int first, int last) {
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const a = src.factor + start;
+            if (!sum_b)
+                kernel_sum_block<SecondSum::None>(kernel_at, xi, yi, lanes, sx, sy, a, a, first, last, acc_a,
+                                                  acc_b);
+            else if (b)
+                kernel_sum_block<SecondSum::Field>(kernel_at, xi, yi, lanes, sx, sy, a, b + start, first,
+                                                   last, acc_a, acc_b);
+            else
+                kernel_sum_block<SecondSum::Weight>(kernel_at, xi, yi, lanes, sx, sy, a, a, first, last,
+                                                    acc_a, acc_b);
+        });
     });
+    Real sa = 0, sb = 0;
+    for (std::size_t l = 0; l < W; ++l) {
+        sa += acc_a[l];
+        sb += acc_b[l];
+    }
+    if (sum_b) *sum_b = sb;
+    return sa;
+}
+} // namespace detail
+
+/// phi_w at (xw, yw): soil factor = V_k, solid = V_k phi_k (0 where no soil is within the support).
+/// kernel_at: the kernel's evaluator() (kernels.hpp), made once by the caller's loop.
+template <class Real, class Evaluator>
+[[nodiscard]] Real wall_solid_fraction(const Evaluator& kernel_at, Real xw, Real yw,
+                                       const FractionSource<Real>& soil, const Real* solid) {
+    Real sp = 0;
+    const Real sw = detail::kernel_sums(kernel_at, xw, yw, soil, solid, &sp);
     return sw > Real(0) ? sp / sw : Real(0);
 }
 
 /// phi_l = 1 - phi_s(x_i) at (xi, yi), clamped to [floor, 1]: soil factor V_k phi_k, water factor V_j,
 /// wall factor phi_w (walls of uniform volume wall_volume). 1 where no soil is within the support (most of
 /// the tank), without the normalising sums.
-template <class Real, class Kernel>
-[[nodiscard]] Real fluid_fraction_at(const Kernel& kernel, Real xi, Real yi, const FractionSource<Real>& soil,
-                                     const FractionSource<Real>& water, const FractionSource<Real>& walls,
-                                     Real wall_volume, Real floor) {
-    const Vec<2, Real> pos{{xi, yi}};
-    const Real support2 = kernel.support() * kernel.support();
-    Real phis = kernel_sum(kernel, pos, soil);
+template <class Real, class Evaluator>
+[[nodiscard]] Real fluid_fraction_at(const Evaluator& kernel_at, Real xi, Real yi,
+                                     const FractionSource<Real>& soil, const FractionSource<Real>& water,
+                                     const FractionSource<Real>& walls, Real wall_volume, Real floor) {
+    Real phis = detail::kernel_sums(kernel_at, xi, yi, soil);
     if (!(phis > Real(0))) return Real(1);
-    Real norm = kernel_sum(kernel, pos, water);
-    walls.cells->for_each_range(pos, [&](std::size_t b, std::size_t e) {
-        for (std::size_t w = b; w < e; ++w) {
-            const Real dx = xi - walls.x[w], dy = yi - walls.y[w];
-            const Real r2 = dx * dx + dy * dy;
-            if (r2 >= support2) continue;
-            const Real wv = kernel.W(std::sqrt(r2)) * wall_volume;
-            phis += wv * walls.factor[w];
-            norm += wv;
-        }
-    });
+    Real norm = detail::kernel_sums(kernel_at, xi, yi, water);
+    Real wall_w = 0;
+    phis += wall_volume * detail::kernel_sums(kernel_at, xi, yi, walls, nullptr, &wall_w);
+    norm += wall_volume * wall_w;
     return std::clamp(Real(1) - phis / norm, floor, Real(1));
 }
 

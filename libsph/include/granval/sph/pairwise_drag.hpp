@@ -53,32 +53,36 @@ struct DragWaterArrays {
 };
 
 /// The pairs of soil particle k with the water candidates of one block (for_each_block in wcsph.hpp: lane l
-/// is candidate start + l, active in [lo, e)): adds -J_kj to dv of each active j and J_kj to lane l of
-/// acc. Series: every dt/tau_kj is known to be <= kRelaxedSeriesBound, so the relaxed fraction is the
+/// is candidate start + l, active for first <= l < last): adds -J_kj to dv of each active j and J_kj to lane
+/// l of acc. Series: every dt/tau_kj is known to be <= kRelaxedSeriesBound, so the relaxed fraction is the
 /// library-free series and the block vectorises; otherwise relaxed_fraction() per pair. Inactive lanes
 /// neither read nor write dv: they may belong to another band's water.
 template <bool Series, class Real, class Kernel, class Lanes>
 inline void drag_block(const Kernel& kernel, const DragSoilParticle<Real> k, const DragWaterArrays<Real> w,
-                       Lanes lanes, std::size_t start, std::size_t lo, std::size_t e, Real* dvx, Real* dvy,
-                       Real* acc_x, Real* acc_y) {
-    const Real *const wx = w.x, *const wy = w.y, *const wvx = w.vx, *const wvy = w.vy;
-    const Real *const winv = w.inv_rho, *const wvol = w.volume, *const wrt = w.intrinsic_density;
+                       Lanes lanes, std::size_t start, int first, int last, Real* dvx, Real* dvy, Real* acc_x,
+                       Real* acc_y) {
+    const Real *const wx = w.x + start, *const wy = w.y + start, *const wvx = w.vx + start,
+                      *const wvy = w.vy + start;
+    const Real *const winv = w.inv_rho + start, *const wvol = w.volume + start,
+                      *const wrt = w.intrinsic_density + start;
+    Real *const dx_out = dvx + start, *const dy_out = dvy + start;
+    const auto kernel_at = kernel.evaluator();
+    // check-vectorised: the Series = false instantiation stays scalar (relaxed_fraction() calls libm's expm1)
 #pragma omp simd
-    for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
-        const std::size_t j = start + l;
-        const Real dx = k.x - wx[j], dy = k.y - wy[j];
-        const Real weight = k.volume * wvol[j] * kernel.W(std::sqrt(dx * dx + dy * dy));
-        const Real S = k.inv_rho + winv[j]; // 1 / m*
-        const Real x = k.rate * wrt[j] * S; // dt / tau_kj
+    for (int l = 0; l < decltype(lanes)::value; ++l) {
+        const Real dx = k.x - wx[l], dy = k.y - wy[l];
+        const Real weight = k.volume * wvol[l] * kernel_at.W(std::sqrt(dx * dx + dy * dy));
+        const Real S = k.inv_rho + winv[l]; // 1 / m*
+        const Real x = k.rate * wrt[l] * S; // dt / tau_kj
         const Real f = Series ? relaxed_fraction_series(x) : relaxed_fraction(x);
-        const bool pair = j >= lo && j < e && weight > Real(0);
+        const bool pair = l >= first && l < last && weight > Real(0);
         const Real c = pair ? weight * f / S : Real(0);
-        const Real jx = c * (wvx[j] - k.vx), jy = c * (wvy[j] - k.vy);
+        const Real jx = c * (wvx[l] - k.vx), jy = c * (wvy[l] - k.vy);
         acc_x[l] += jx;
         acc_y[l] += jy;
         if (pair) {
-            dvx[j] -= jx;
-            dvy[j] -= jy;
+            dx_out[l] -= jx;
+            dy_out[l] -= jy;
         }
     }
 }
@@ -150,13 +154,13 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                     alignas(64) Real acc_y[W] = {};
                     water_cells.for_each_range({{sk.x, sk.y}}, [&](std::size_t b, std::size_t e) {
                         detail::for_each_block<Real>(
-                            b, e, n, [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
+                            b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
                                 if (series)
-                                    detail::drag_block<true>(kernel, sk, warr, lanes, start, lo, end, dvx,
+                                    detail::drag_block<true>(kernel, sk, warr, lanes, start, first, last, dvx,
                                                              dvy, acc_x, acc_y);
                                 else
-                                    detail::drag_block<false>(kernel, sk, warr, lanes, start, lo, end, dvx,
-                                                              dvy, acc_x, acc_y);
+                                    detail::drag_block<false>(kernel, sk, warr, lanes, start, first, last,
+                                                              dvx, dvy, acc_x, acc_y);
                             });
                     });
                     Real Jx = 0, Jy = 0;

@@ -394,6 +394,7 @@ private:
 
     void velocity_gradient_and_density_rate() {
         const std::size_t n = soil_.size(), nw = wall_.size();
+        const auto kernel_at = kernel_.evaluator(); // by value: no divisions, hoisted (kernels.hpp)
         L_.resize(n);
         soil_volume_.resize(n);
         wall_volume_.resize(nw);
@@ -414,7 +415,7 @@ private:
                 for (std::size_t j = b; j < e; ++j) {
                     const Real dx = xi - sx[j], dy = yi - sy[j];
                     const Real dvx = svx[j] - vxi, dvy = svy[j] - vyi;
-                    const Real F = kernel_.F(std::sqrt(dx * dx + dy * dy));
+                    const Real F = kernel_at.F(std::sqrt(dx * dx + dy * dy));
                     const Real vF = svol[j] * F;
                     s00 += vF * dvx * dx;
                     s01 += vF * dvx * dy;
@@ -473,6 +474,7 @@ private:
     void accelerate() {
         const std::size_t n = soil_.size(), nw = wall_.size();
         const Real h = kernel_.h, eta2 = Real(0.01) * h * h;
+        const auto kernel_at = kernel_.evaluator();
         // Pi_ij = -alpha c h v.x / ((r^2 + eta^2) (rho_i + rho_j) / 2)
         const Real two_alpha_c_h =
             Real(2) * static_cast<Real>(case_.soil.artificial_viscosity) * wave_speed_ * h;
@@ -532,12 +534,12 @@ private:
                     const Real r = std::sqrt(r2);
                     const Real vr = std::min(Real(0), (vxi - svx[j]) * dx + (vyi - svy[j]) * dy);
                     const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + srho[j]));
-                    const Real f = kernel_.W(r) * inv_wdx;
+                    const Real f = kernel_at.W(r) * inv_wdx;
                     const Real f4 = (f * f) * (f * f);
                     const Real txx = Sxx + sxx[j] + f4 * (Rxx + rxx[j]) - pi;
                     const Real tyy = Syy + syy[j] + f4 * (Ryy + ryy[j]) - pi;
                     const Real txy = Sxy + sxy[j] + f4 * (Rxy + rxy[j]);
-                    const Real mF = sm[j] * kernel_.F(r);
+                    const Real mF = sm[j] * kernel_at.F(r);
                     const Real fx = mF * (txx * dx + txy * dy), fy = mF * (txy * dx + tyy * dy);
                     sum_x += fx;
                     sum_y += fy;

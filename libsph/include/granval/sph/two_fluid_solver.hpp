@@ -367,13 +367,14 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        const FractionSource<Real> soil_v{s.x[0].data(), s.x[1].data(), soil_volume_.data(), &soil_cells};
-        const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(),
+        const FractionSource<Real> soil_v{s.x[0].data(), s.x[1].data(), soil_volume_.data(), ns, &soil_cells};
+        const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(), ns,
                                             &soil_cells};
-        const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(),
+        const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(), n,
                                            &water_cells_};
-        const FractionSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(),
+        const FractionSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(), nw,
                                          &wall_cells_};
+        const auto kernel_at = kernel_.evaluator();
 #pragma omp parallel if (n > kSoilParallelThreshold)
         {
 #pragma omp for schedule(static) nowait
@@ -386,11 +387,11 @@ private:
                 volume_[j] = water_.m[j] / water_.rho[j];
 #pragma omp for schedule(static)
             for (std::size_t w = 0; w < nw; ++w)
-                wall_phi_[w] = wall_solid_fraction(kernel_, wall_.x[0][w], wall_.x[1][w], soil_v,
+                wall_phi_[w] = wall_solid_fraction(kernel_at, wall_.x[0][w], wall_.x[1][w], soil_v,
                                                    soil_solid_volume_.data());
 #pragma omp for schedule(dynamic, 128)
             for (std::size_t i = 0; i < n; ++i) {
-                const Real phi_l = fluid_fraction_at(kernel_, water_.x[0][i], water_.x[1][i], soil_phi,
+                const Real phi_l = fluid_fraction_at(kernel_at, water_.x[0][i], water_.x[1][i], soil_phi,
                                                      water_v, walls, volume0_, floor);
                 Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
                 if (first) state = phi_l;
@@ -454,18 +455,40 @@ private:
         }
         soil_p_.resize(ns);
         // Dynamic: the soil next to the walls has twice the candidates (each particle's fit is its own).
+        const auto kernel_at = kernel_.evaluator();
+        const Real rho_g = eos_.reference_density * static_cast<Real>(case_.gravity);
+        const Real level = static_cast<Real>(case_.water_level);
+        const std::size_t n = water_.size(), nw = wall_.size();
 #pragma omp parallel for schedule(dynamic, 64) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             const Vec<Dim, Real> xk = s.position(k);
-            LinearFit2<Real> fit;
+            // The fit is of p - p_ref, p_ref the clear-water hydrostatic pressure at x_k: the samples then
+            // differ from it by the excess pressure and rho g |x_j - x_k| (tens of Pa, not the kPa of p), so
+            // the moments can be summed in Real lanes without losing the gradient to cancellation.
+            const Real p_ref = rho_g * (level - xk[1]);
+            alignas(64) Real acc[kFitMoments * kLanes] = {};
             water_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                fit_range(kernel_, xk, water_.x[0].data(), water_.x[1].data(), volume_.data(),
-                          water_.p.data(), b, e, fit);
+                detail::for_each_block<Real>(
+                    b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                        fit_block(lanes, kernel_at, xk[0], xk[1], water_.x[0].data() + start,
+                                  water_.x[1].data() + start, volume_.data() + start, water_.p.data() + start,
+                                  p_ref, first, last, acc);
+                    });
             });
             wall_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                fit_range(kernel_, xk, wall_.x[0].data(), wall_.x[1].data(), wall_volume_.data(),
-                          wall_.p.data(), b, e, fit);
+                detail::for_each_block<Real>(
+                    b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
+                        fit_block(lanes, kernel_at, xk[0], xk[1], wall_.x[0].data() + start,
+                                  wall_.x[1].data() + start, wall_volume_.data() + start,
+                                  wall_.p.data() + start, p_ref, first, last, acc);
+                    });
             });
+            LinearFit2<Real> fit;
+            double* const moments[kFitMoments] = {&fit.m00, &fit.m01, &fit.m02, &fit.m11, &fit.m12,
+                                                  &fit.m22, &fit.r0,  &fit.r1,  &fit.r2};
+            for (std::size_t m = 0; m < kFitMoments; ++m)
+                for (std::size_t l = 0; l < kLanes; ++l)
+                    *moments[m] += static_cast<double>(acc[m * kLanes + l]);
             const auto r = fit.solve();
             if (!r.ok) { // no water around: no buoyancy (reported by the pore-pressure field as 0)
                 soil_p_[k] = 0;
@@ -473,7 +496,7 @@ private:
                     soil_grad_p_[d][k] = ext[d][k] = 0;
                 continue;
             }
-            soil_p_[k] = r.value;
+            soil_p_[k] = r.value + p_ref;
             const Vec<Dim, Real> a = buoyancy_acceleration(r.gradient, grain_density_);
             for (int d = 0; d < Dim; ++d) {
                 soil_grad_p_[d][k] = r.gradient[d];
@@ -482,18 +505,34 @@ private:
         }
     }
 
-    /// Adds the samples [b, e) of one source set to the fit around xk, weights W_kj V_j (those within the
-    /// support: a third of the candidates).
-    static void fit_range(const Kernel& kernel, const Vec<Dim, Real>& xk, const Real* x, const Real* y,
-                          const Real* volume, const Real* value, std::size_t b, std::size_t e,
-                          LinearFit2<Real>& fit) {
-        const Real support2 = kernel.support() * kernel.support();
-        for (std::size_t j = b; j < e; ++j) {
-            const Real dx = x[j] - xk[0], dy = y[j] - xk[1];
-            const Real r2 = dx * dx + dy * dy;
-            if (r2 >= support2) continue;
-            const Real w = kernel.W(std::sqrt(r2)) * volume[j];
-            if (w > Real(0)) fit.add(w, dx, dy, value[j]);
+    static constexpr std::size_t kLanes = detail::kPairLanes<Real>;
+    static constexpr std::size_t kFitMoments = 9; ///< the sums of LinearFit2, in its order
+
+    /// Adds one lane block of samples (pair_blocks.hpp; arrays from the block's first candidate) to the fit
+    /// around (xk, yk): weights W_kj V_j, offsets x_j - x_k, values p_j - p_ref, into acc[moment * kLanes +
+    /// l].
+    template <class Evaluator, class Lanes>
+    static void fit_block(Lanes lanes, const Evaluator kernel_at, Real xk, Real yk, const Real* x,
+                          const Real* y, const Real* volume, const Real* value, Real p_ref, int first,
+                          int last, Real* acc) {
+        Real *const a0 = acc, *const a1 = acc + kLanes, *const a2 = acc + 2 * kLanes,
+                    *const a3 = acc + 3 * kLanes, *const a4 = acc + 4 * kLanes, *const a5 = acc + 5 * kLanes,
+                    *const a6 = acc + 6 * kLanes, *const a7 = acc + 7 * kLanes, *const a8 = acc + 8 * kLanes;
+#pragma omp simd
+        for (int l = 0; l < decltype(lanes)::value; ++l) {
+            const Real dx = x[l] - xk, dy = y[l] - yk;
+            const Real wk = kernel_at.W(std::sqrt(dx * dx + dy * dy)) * volume[l];
+            const Real w = l >= first && l < last ? wk : Real(0);
+            const Real f = value[l] - p_ref;
+            a0[l] += w;
+            a1[l] += w * dx;
+            a2[l] += w * dy;
+            a3[l] += w * dx * dx;
+            a4[l] += w * dx * dy;
+            a5[l] += w * dy * dy;
+            a6[l] += w * f;
+            a7[l] += w * dx * f;
+            a8[l] += w * dy * f;
         }
     }
 

@@ -13,6 +13,7 @@
 // Wall particles enter with their extrapolated pressure and density (wall_boundary.hpp), their real velocity
 // in the continuity equation and their ghost velocity in the viscous terms; no density diffusion from walls.
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/pair_blocks.hpp"
 #include "granval/sph/tait.hpp"
 #include "granval/sph/wall_boundary.hpp"
 
@@ -61,39 +62,12 @@ void update_pressure(const TaitEquationOfState<Real>& eos, ParticleSet<Dim, Real
 }
 
 namespace detail {
-// The pair loops sum over 2 reach + 1 candidate ranges per particle (plus the walls'). A `simd reduction`
-// per range ends in a horizontal sum of its lanes through memory, 16 dependent scalar adds in float, and
-// that was a third of the pair loops' time. Instead every range is cut into blocks of kPairLanes
-// candidates whose lanes add into one lane array per particle, summed once at the end; the last block of a
-// range is masked (its lanes past the range read particles of the next range and add exact zeros). The
-// block functions take their arrays as parameters: read through a lambda's by-reference captures, GCC
-// cannot prove them loop-invariant and gathers them lane by lane.
-
-/// Lanes of a 64-byte vector (AVX-512; two AVX2 vectors).
-template <class Real>
-inline constexpr std::size_t kPairLanes = 64 / sizeof(Real);
-
 /// Source arrays of a pair loop: positions, velocities, and three per-particle fields whose meaning the
 /// loop gives (continuity: rho, m, volume; momentum: p / rho^2, 1 / rho, m).
 template <class Real>
 struct PairSource {
     const Real *x, *y, *vx, *vy, *f0, *f1, *f2;
 };
-
-/// Calls block(lanes, start, lo, e) for blocks of kPairLanes candidates covering [b, e) of a set of n
-/// particles: lane l of a block is candidate start + l, active when it lies in [lo, e). Blocks that would
-/// read past the end of the set start earlier (start < lo); sets smaller than a block go one by one.
-template <class Real, class Block>
-inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& block) {
-    constexpr std::size_t W = kPairLanes<Real>;
-    if (n < W) {
-        for (std::size_t j = b; j < e; ++j)
-            block(std::integral_constant<std::size_t, 1>{}, j, j, j + 1);
-        return;
-    }
-    for (std::size_t lo = b; lo < e; lo += W)
-        block(std::integral_constant<std::size_t, W>{}, std::min(lo, n - W), lo, e);
-}
 } // namespace detail
 
 /// The pair loop of compute_density_rate on arrays: sources {x, y, vx, vy, f0 = the density the diffusion
@@ -111,7 +85,7 @@ void density_rate(const Kernel& kernel, const TaitEquationOfState<Real>& eos, co
     const Real c0 = eos.sound_speed;
     const Real hydro = eos.reference_density / (c0 * c0);
     const Real gx = gravity[0], gy = gravity[1];
-    const auto gradient = kernel.gradient_factor();
+    const auto kernel_at = kernel.evaluator(); // by value: no divisions, hoisted
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
     for (std::size_t i = 0; i < n; ++i) {
@@ -120,46 +94,44 @@ void density_rate(const Kernel& kernel, const TaitEquationOfState<Real>& eos, co
         alignas(64) Real acc[W] = {};
         const Vec<Dim, Real> pos{{xi, yi}};
         // sum_j (m_j v_ij . x_ij - delta_term V_j (rho_j - rho_i - rho^H_ji)) F_ij
-        auto fluid_block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+        auto fluid_block = [&](auto lanes, std::size_t start, int first, int last,
                                const detail::PairSource<Real> src, Real* sum) {
-            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
-            const Real *const srho = src.f0, *const sm = src.f1, *const svol = src.f2;
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const srho = src.f0 + start, *const sm = src.f1 + start, *const svol = src.f2 + start;
 #pragma omp simd
-            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
-                const std::size_t j = start + l;
-                const Real dx = xi - sx[j], dy = yi - sy[j];
-                const Real F = gradient(std::sqrt(dx * dx + dy * dy));
-                const Real vr = (vxi - svx[j]) * dx + (vyi - svy[j]) * dy;
+            for (int l = 0; l < decltype(lanes)::value; ++l) {
+                const Real dx = xi - sx[l], dy = yi - sy[l];
+                const Real F = kernel_at.F(std::sqrt(dx * dx + dy * dy));
+                const Real vr = (vxi - svx[l]) * dx + (vyi - svy[l]) * dy;
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
-                const Real term = (sm[j] * vr - delta_i * svol[j] * (srho[j] - rhoi - rho_h)) * F;
-                sum[l] += j >= lo && j < e ? term : Real(0);
+                const Real term = (sm[l] * vr - delta_i * svol[l] * (srho[l] - rhoi - rho_h)) * F;
+                sum[l] += l >= first && l < last ? term : Real(0);
             }
         };
         // walls: sum_j m_j v_ij . x_ij F_ij (no density diffusion from walls)
-        auto wall_block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+        auto wall_block = [&](auto lanes, std::size_t start, int first, int last,
                               const detail::PairSource<Real> src, Real* sum) {
-            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
-            const Real* const sm = src.f1;
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real* const sm = src.f1 + start;
 #pragma omp simd
-            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
-                const std::size_t j = start + l;
-                const Real dx = xi - sx[j], dy = yi - sy[j];
-                const Real term = sm[j] * ((vxi - svx[j]) * dx + (vyi - svy[j]) * dy) *
-                                  gradient(std::sqrt(dx * dx + dy * dy));
-                sum[l] += j >= lo && j < e ? term : Real(0);
+            for (int l = 0; l < decltype(lanes)::value; ++l) {
+                const Real dx = xi - sx[l], dy = yi - sy[l];
+                const Real term = sm[l] * ((vxi - svx[l]) * dx + (vyi - svy[l]) * dy) *
+                                  kernel_at.F(std::sqrt(dx * dx + dy * dy));
+                sum[l] += l >= first && l < last ? term : Real(0);
             }
         };
         fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n,
-                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                                             fluid_block(lanes, start, lo, end, fsrc, acc);
-                                         });
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                fluid_block(lanes, start, first, last, fsrc, acc);
+            });
         });
         wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw,
-                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                                             wall_block(lanes, start, lo, end, wsrc, acc);
-                                         });
+            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
+                wall_block(lanes, start, first, last, wsrc, acc);
+            });
         });
         Real drho = 0;
         for (std::size_t l = 0; l < W; ++l)
@@ -202,7 +174,7 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
     const Real eta2 = Real(0.01) * h * h;
     const Real two_mu = Real(2) * par.dynamic_viscosity;
     const Real half_alpha_c0_h = Real(0.5) * par.artificial_viscosity * par.eos.sound_speed * h;
-    const auto gradient = kernel.gradient_factor();
+    const auto kernel_at = kernel.evaluator(); // by value: no divisions, hoisted
     const Real gx = gravity[0], gy = gravity[1];
 
 #pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
@@ -214,38 +186,36 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
         const Vec<Dim, Real> pos{{xi, yi}};
         // One block of candidates of one source set: positions, the velocities the viscous terms see,
         // P, 1/rho, mass.
-        auto block = [&](auto lanes, std::size_t start, std::size_t lo, std::size_t e,
+        auto block = [&](auto lanes, std::size_t start, int first, int last,
                          const detail::PairSource<Real> src, Real* sum_x, Real* sum_y) {
-            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
-            const Real *const sP = src.f0, *const sinv = src.f1, *const sm = src.f2;
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const sP = src.f0 + start, *const sinv = src.f1 + start, *const sm = src.f2 + start;
 #pragma omp simd
-            for (std::size_t l = 0; l < decltype(lanes)::value; ++l) {
-                const std::size_t j = start + l;
-                const Real dx = xi - sx[j], dy = yi - sy[j];
+            for (int l = 0; l < decltype(lanes)::value; ++l) {
+                const Real dx = xi - sx[l], dy = yi - sy[l];
                 const Real r2 = dx * dx + dy * dy;
-                const Real F = gradient(std::sqrt(r2));
-                const Real vx = vxi - svx[j], vy = vyi - svy[j];
+                const Real F = kernel_at.F(std::sqrt(r2));
+                const Real vx = vxi - svx[l], vy = vyi - svy[l];
                 const Real vr = std::min(Real(0), vx * dx + vy * dy);
                 const Real inv_r2 = Real(1) / (r2 + eta2);
                 // Pi_ij = -alpha c0 h v.r / ((r^2 + eta^2) rho_ij), rho_ij^-1 = (1/rho_i + 1/rho_j) / 2
-                const Real coef = Pi + sP[j] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[j]);
-                const Real visc = two_mu * invi * sinv[j] * r2 * inv_r2;
-                const Real mF = j >= lo && j < e ? sm[j] * F : Real(0);
+                const Real coef = Pi + sP[l] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[l]);
+                const Real visc = two_mu * invi * sinv[l] * r2 * inv_r2;
+                const Real mF = l >= first && l < last ? sm[l] * F : Real(0);
                 sum_x[l] += mF * (visc * vx - coef * dx);
                 sum_y[l] += mF * (visc * vy - coef * dy);
             }
         };
         fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n,
-                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                                             block(lanes, start, lo, end, fsrc, acc_x, acc_y);
-                                         });
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                block(lanes, start, first, last, fsrc, acc_x, acc_y);
+            });
         });
         wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw,
-                                         [&](auto lanes, std::size_t start, std::size_t lo, std::size_t end) {
-                                             block(lanes, start, lo, end, wsrc, acc_x, acc_y);
-                                         });
+            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
+                block(lanes, start, first, last, wsrc, acc_x, acc_y);
+            });
         });
         Real ax = 0, ay = 0;
         for (std::size_t l = 0; l < W; ++l) {
