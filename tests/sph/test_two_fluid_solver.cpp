@@ -96,6 +96,44 @@ TEST(TwoFluidSolver, InitialWaterIsHydrostaticAndFillsThePores) {
     EXPECT_NEAR(inside / static_cast<double>(n_in), 0.4, 1e-9) << "phi_l = 1 - phi_s inside the column";
 }
 
+TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {
+    // The soil particle at the top of the column next to the left wall rises through the water by 2.5
+    // supports in steps of dx / 20, entering and leaving the supports of the wall particles above the column
+    // where it is the only soil. The walls' solid fraction (mixture_fraction.hpp) must follow it
+    // continuously: the Shepard average of the soil jumped from phi_k to 0 there, moving the phi_l of the
+    // water beside the wall by 0.07 at one step (a 1e5 Pa shock in the runs).
+    Solver solver(submerged_case());
+    solver.initialise();
+    auto& s = solver.soil();
+    std::size_t top = 0;
+    for (std::size_t k = 0; k < s.size(); ++k)
+        if (s.x[0][k] < 0.003 && s.x[1][k] > s.x[1][top] - 1e-9) top = k;
+    ASSERT_LT(s.x[0][top], 0.003);
+    const long id = s.id[top];
+    const double dx = 0.004, step = dx / 20.0, support = 2.0 * 1.2 * dx;
+    auto by_id = [&solver] { // phi_l of every water particle, indexed by id (0..n-1)
+        const auto& w = solver.water();
+        std::vector<double> phi(w.size());
+        for (std::size_t i = 0; i < w.size(); ++i)
+            phi[static_cast<std::size_t>(w.id[i])] = solver.fluid_fraction()[i];
+        return phi;
+    };
+    std::vector<double> before = by_id();
+    double worst = 0.0;
+    for (double moved = 0.0; moved < 2.5 * support; moved += step) {
+        for (std::size_t k = 0; k < s.size(); ++k)
+            if (s.id[k] == id) s.x[1][k] += step;
+        solver.refresh();
+        const std::vector<double> now = by_id();
+        for (std::size_t j = 0; j < now.size(); ++j)
+            worst = std::max(worst, std::abs(now[j] - before[j]));
+        before = now;
+    }
+    // Moving smoothly, one particle changes a neighbour's phi_l by about 0.013 per dx / 20 here (0.005 per
+    // dx / 50: proportional to the step); the Shepard walls jumped by 0.09 whatever the step.
+    EXPECT_LT(worst, 0.03) << "largest change of one water particle's phi_l in one step of dx / 20";
+}
+
 TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
     Solver solver(submerged_case());
     solver.initialise();

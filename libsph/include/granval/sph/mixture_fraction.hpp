@@ -3,10 +3,18 @@
 // phi_s, phi_l = 1 - phi_s of the interaction force, Eqs. 13-14; docs/models.md sec. 5,
 // two_fluid_solver.hpp): the solid fraction a water particle i sees is the SPH interpolation of the soil's,
 //     phi_s(x_i) = (sum_k V_k phi_k W_ik + sum_w V_w phi_w W_iw) / (sum_j V_j W_ij + sum_w V_w W_iw),
-// k soil, j water, w tank walls, with the walls carrying the Shepard average of the soil next to them,
-//     phi_w = sum_k V_k phi_k W_wk / sum_k V_k W_wk,
-// so that the floor does not truncate the sum; the denominator (the kernel sum of the mixture volumes that
-// water and walls tile) makes the interior of the column exact for any kernel. Acts on: water particles
+// k soil, j water, w tank walls, with the walls carrying the solid fraction of the mixture next to them,
+//     phi_w = min(1, sum_k V_k phi_k W_wk / S_w),   S_w = sum_j dx^2 W(|x_w - x_j^0|),
+// S_w the mixture volume next to wall particle w, summed over the initial water lattice x_j^0 (which tiles
+// the tank's mixture), so that the floor does not truncate the sum; the denominator of phi_s (the kernel sum
+// of the mixture volumes that water and walls tile) makes the interior of the column exact for any kernel.
+// Under the column phi_w is the soil's phi. It is continuous as soil comes and goes: the Shepard average of
+// the soil, sum_k V_k phi_k W_wk / sum_k V_k W_wk (until session 8), jumps from phi_k to 0 when the last soil
+// particle leaves a wall particle's support (at the side walls above a settling column, along the floor
+// ahead of the front), and each jump moved the phi_l of the water beside that wall by up to 0.07 in one step:
+// a pressure shock of 1e5 Pa in stiff water. S_w comes from the lattice, not the moving water: summed over
+// the water's current positions, phi_w fed back on the water next to the walls and drove the corner
+// particle into the floor (docs/validation.md, "Session 8"). Acts on: water particles
 // (phi_l) and tank walls (phi_w); from: soil, water and walls. Per particle, so the callers' loops run in
 // parallel with any schedule.
 #include "granval/sph/neighbours.hpp"
@@ -81,14 +89,22 @@ inline Real kernel_sums(const Evaluator& kernel_at, Real xi, Real yi, const Frac
 }
 } // namespace detail
 
-/// phi_w at (xw, yw): soil factor = V_k, solid = V_k phi_k (0 where no soil is within the support).
-/// kernel_at: the kernel's evaluator() (kernels.hpp), made once by the caller's loop.
+/// S_w at (xw, yw) (header comment): the kernel sum of the initial water lattice, factor dx^2.
+/// kernel_at: the kernel's evaluator() (kernels.hpp).
+template <class Real, class Evaluator>
+[[nodiscard]] Real wall_mixture_volume(const Evaluator& kernel_at, Real xw, Real yw,
+                                       const FractionSource<Real>& lattice) {
+    return detail::kernel_sums(kernel_at, xw, yw, lattice);
+}
+
+/// phi_w at (xw, yw) (header comment): soil factor V_k phi_k, mixture_volume = S_w; 0 where no soil is
+/// within the support or S_w = 0 (no water lattice near: a wall the mixture never touches).
 template <class Real, class Evaluator>
 [[nodiscard]] Real wall_solid_fraction(const Evaluator& kernel_at, Real xw, Real yw,
-                                       const FractionSource<Real>& soil, const Real* solid) {
-    Real sp = 0;
-    const Real sw = detail::kernel_sums(kernel_at, xw, yw, soil, solid, &sp);
-    return sw > Real(0) ? sp / sw : Real(0);
+                                       const FractionSource<Real>& soil, Real mixture_volume) {
+    const Real solid = detail::kernel_sums(kernel_at, xw, yw, soil);
+    if (!(solid > Real(0)) || !(mixture_volume > Real(0))) return Real(0);
+    return std::min(solid / mixture_volume, Real(1));
 }
 
 /// phi_l = 1 - phi_s(x_i) at (xi, yi), clamped to [floor, 1]: soil factor V_k phi_k, water factor V_j,

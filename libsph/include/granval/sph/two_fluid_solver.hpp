@@ -20,12 +20,13 @@
 // with V_k = m_k/rho_k and phi_k the soil particle's packing rho_k / rho~_s (fluid.volume_fraction =
 // kinematic, the default: the grains' real volume, so both phases conserve volume and dilatancy acts through
 // the flow rule) or its dilatancy state of Eq. (8) (dilatancy_state, the authors' code), and the tank-wall
-// particles carrying the Shepard average of the soil's phi next to them (so the floor does not truncate the
-// sum). It falls smoothly to 0 over one support at the column's surface, the same field for the initial
-// water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the initial state is exactly
-// hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and the Tait equation acts on
-// it: compaction of a loose column raises rho~ and the pore pressure, dilation of a dense one lowers them
-// (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
+// particles carrying the mixture's solid fraction next to them, sum_k V_k phi_k W_wk / S_w with S_w the
+// kernel sum of the initial water lattice (so the floor does not truncate the sum, and continuous as soil
+// comes and goes; mixture_fraction.hpp). It falls smoothly to 0 over one support at the column's surface, the
+// same field for the initial water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the
+// initial state is exactly hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and
+// the Tait equation acts on it: compaction of a loose column raises rho~ and the pore pressure, dilation of a
+// dense one lowers them (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
 //
 // Water (acts on: water; from: water, tank walls):
 //   continuity  drho_i/dt = rho_i sum_j V_j (v_i - v_j).grad W_ij                (V_j = m_j / rho_j)
@@ -114,6 +115,7 @@ public:
         wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
+        wall_mixture_volumes(water_);
         mixture_fractions();
         for (std::size_t i = 0; i < water_.size(); ++i) {
             water_.rho[i] *= phi_l_[i]; // hydrostatic intrinsic density x phi_l
@@ -280,6 +282,7 @@ public:
         wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
+        wall_mixture_volumes(scratch); // the initial water lattice, as initialise() had it
         const auto phi = ck.fields.find("water_phi_filter");
         const auto clock = ck.fields.find("two_fluid_clock");
         if (phi == ck.fields.end() || clock == ck.fields.end() || clock->second.size() != 4)
@@ -332,13 +335,27 @@ private:
         water_acceleration();
     }
 
+    /// S_w of every water wall particle from a water lattice (the initial positions, volumes dx^2): the
+    /// denominator of the walls' solid fraction (mixture_fraction.hpp).
+    void wall_mixture_volumes(Set& lattice) {
+        CellList<Dim, Real> cells;
+        cells.build(grid_, lattice);
+        const std::vector<Real> volume(lattice.size(), volume0_);
+        const FractionSource<Real> src{lattice.x[0].data(), lattice.x[1].data(), volume.data(),
+                                       lattice.size(), &cells};
+        const auto kernel_at = kernel_.evaluator();
+        wall_mixture_.resize(wall_.size());
+        for (std::size_t w = 0; w < wall_.size(); ++w)
+            wall_mixture_[w] = wall_mixture_volume(kernel_at, wall_.x[0][w], wall_.x[1][w], src);
+    }
+
     /// The solid fraction soil particle k lends the mixture: its packing rho_k / rho~_s (kinematic: the
     /// volume the grains really take), or its dilatancy state (the authors' code).
     [[nodiscard]] Real solid_fraction_of(std::size_t k, const std::vector<Real>& state) const {
         return kinematic_fraction_ ? soil_.soil().rho[k] / grain_density_ : state[k];
     }
 
-    /// phi_s at the tank walls (Shepard average of the soil next to them), then phi_l of every water
+    /// phi_s at the tank walls (the mixture's next to them, mixture_fraction.hpp), then phi_l of every water
     /// particle (mixture_fraction.hpp), filtered in time. One parallel region; the water loop is scheduled
     /// dynamically because only the water near the soil has work (every particle's result is its own, so the
     /// schedule does not change it).
@@ -367,7 +384,6 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        const FractionSource<Real> soil_v{s.x[0].data(), s.x[1].data(), soil_volume_.data(), ns, &soil_cells};
         const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(), ns,
                                             &soil_cells};
         const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(), n,
@@ -387,8 +403,8 @@ private:
                 volume_[j] = water_.m[j] / water_.rho[j];
 #pragma omp for schedule(static)
             for (std::size_t w = 0; w < nw; ++w)
-                wall_phi_[w] = wall_solid_fraction(kernel_at, wall_.x[0][w], wall_.x[1][w], soil_v,
-                                                   soil_solid_volume_.data());
+                wall_phi_[w] =
+                    wall_solid_fraction(kernel_at, wall_.x[0][w], wall_.x[1][w], soil_phi, wall_mixture_[w]);
 #pragma omp for schedule(dynamic, 128)
             for (std::size_t i = 0; i < n; ++i) {
                 const Real phi_l = fluid_fraction_at(kernel_at, water_.x[0][i], water_.x[1][i], soil_phi,
@@ -605,6 +621,7 @@ private:
     CellList<Dim, Real> water_cells_, wall_cells_;
     std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, soil_solid_volume_, wall_phi_;
     std::vector<Real> P_, inv_, mt_, diffusion_, wall_volume_;
+    std::vector<Real> wall_mixture_;  ///< S_w: the initial water lattice's kernel sum at each wall particle
     WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
     PairQuotients<Real> wall_q_;
     std::vector<Real> soil_p_;
