@@ -93,7 +93,10 @@ TEST(TwoFluidSolver, InitialWaterIsHydrostaticAndFillsThePores) {
         }
     }
     ASSERT_GT(n_in, 10u);
-    EXPECT_NEAR(inside / static_cast<double>(n_in), 0.4, 1e-9) << "phi_l = 1 - phi_s inside the column";
+    // To 1e-7, not round-off: wall particles within a support of the column's top (left wall) or of its face
+    // (floor) carry the mixture's solid fraction there (mixture_fraction.hpp), a little below the column's
+    // 0.6, and the kernel tails of a few of them reach this region (6.5e-9 on the mean).
+    EXPECT_NEAR(inside / static_cast<double>(n_in), 0.4, 1e-7) << "phi_l = 1 - phi_s inside the column";
 }
 
 TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {

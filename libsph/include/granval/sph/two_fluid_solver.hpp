@@ -56,6 +56,7 @@
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/pairwise_drag.hpp"
+#include "granval/sph/pressure_fit.hpp"
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
 #include "granval/sph/tait.hpp"
@@ -459,8 +460,8 @@ private:
     }
 
     /// Pore pressure and its gradient at every soil particle (linear least-squares fit of the water and wall
-    /// pressures, models/buoyancy.hpp), and the buoyancy -grad p / rho~_s as the soil's external
-    /// acceleration.
+    /// pressures about the clear-water hydrostatic one, pressure_fit.hpp), and the buoyancy -grad p / rho~_s
+    /// as the soil's external acceleration.
     void buoyancy() {
         const Set& s = soil_.soil();
         const std::size_t ns = s.size();
@@ -470,85 +471,30 @@ private:
             soil_grad_p_[d].resize(ns);
         }
         soil_p_.resize(ns);
-        // Dynamic: the soil next to the walls has twice the candidates (each particle's fit is its own).
         const auto kernel_at = kernel_.evaluator();
         const Real rho_g = eos_.reference_density * static_cast<Real>(case_.gravity);
         const Real level = static_cast<Real>(case_.water_level);
-        const std::size_t n = water_.size(), nw = wall_.size();
+        const FitSource<Real> water{water_.x[0].data(), water_.x[1].data(), volume_.data(),
+                                    water_.p.data(),    water_.size(),      &water_cells_};
+        const FitSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_volume_.data(),
+                                    wall_.p.data(),    wall_.size(),      &wall_cells_};
+        // Dynamic: the soil next to the walls has twice the candidates (each particle's fit is its own).
 #pragma omp parallel for schedule(dynamic, 64) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
-            const Vec<Dim, Real> xk = s.position(k);
-            // The fit is of p - p_ref, p_ref the clear-water hydrostatic pressure at x_k: the samples then
-            // differ from it by the excess pressure and rho g |x_j - x_k| (tens of Pa, not the kPa of p), so
-            // the moments can be summed in Real lanes without losing the gradient to cancellation.
-            const Real p_ref = rho_g * (level - xk[1]);
-            alignas(64) Real acc[kFitMoments * kLanes] = {};
-            water_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                detail::for_each_block<Real>(
-                    b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                        fit_block(lanes, kernel_at, xk[0], xk[1], water_.x[0].data() + start,
-                                  water_.x[1].data() + start, volume_.data() + start, water_.p.data() + start,
-                                  p_ref, first, last, acc);
-                    });
-            });
-            wall_cells_.for_each_range(xk, [&](std::size_t b, std::size_t e) {
-                detail::for_each_block<Real>(
-                    b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
-                        fit_block(lanes, kernel_at, xk[0], xk[1], wall_.x[0].data() + start,
-                                  wall_.x[1].data() + start, wall_volume_.data() + start,
-                                  wall_.p.data() + start, p_ref, first, last, acc);
-                    });
-            });
-            LinearFit2<Real> fit;
-            double* const moments[kFitMoments] = {&fit.m00, &fit.m01, &fit.m02, &fit.m11, &fit.m12,
-                                                  &fit.m22, &fit.r0,  &fit.r1,  &fit.r2};
-            for (std::size_t m = 0; m < kFitMoments; ++m)
-                for (std::size_t l = 0; l < kLanes; ++l)
-                    *moments[m] += static_cast<double>(acc[m * kLanes + l]);
-            const auto r = fit.solve();
+            const Real xk = s.x[0][k], yk = s.x[1][k];
+            const auto r = fit_pressure(kernel_at, xk, yk, rho_g * (level - yk), {water, walls});
             if (!r.ok) { // no water around: no buoyancy (reported by the pore-pressure field as 0)
                 soil_p_[k] = 0;
                 for (int d = 0; d < Dim; ++d)
                     soil_grad_p_[d][k] = ext[d][k] = 0;
                 continue;
             }
-            soil_p_[k] = r.value + p_ref;
+            soil_p_[k] = r.value;
             const Vec<Dim, Real> a = buoyancy_acceleration(r.gradient, grain_density_);
             for (int d = 0; d < Dim; ++d) {
                 soil_grad_p_[d][k] = r.gradient[d];
                 ext[d][k] = a[d];
             }
-        }
-    }
-
-    static constexpr std::size_t kLanes = detail::kPairLanes<Real>;
-    static constexpr std::size_t kFitMoments = 9; ///< the sums of LinearFit2, in its order
-
-    /// Adds one lane block of samples (pair_blocks.hpp; arrays from the block's first candidate) to the fit
-    /// around (xk, yk): weights W_kj V_j, offsets x_j - x_k, values p_j - p_ref, into acc[moment * kLanes +
-    /// l].
-    template <class Evaluator, class Lanes>
-    static void fit_block(Lanes lanes, const Evaluator kernel_at, Real xk, Real yk, const Real* x,
-                          const Real* y, const Real* volume, const Real* value, Real p_ref, int first,
-                          int last, Real* acc) {
-        Real *const a0 = acc, *const a1 = acc + kLanes, *const a2 = acc + 2 * kLanes,
-                    *const a3 = acc + 3 * kLanes, *const a4 = acc + 4 * kLanes, *const a5 = acc + 5 * kLanes,
-                    *const a6 = acc + 6 * kLanes, *const a7 = acc + 7 * kLanes, *const a8 = acc + 8 * kLanes;
-#pragma omp simd
-        for (int l = 0; l < decltype(lanes)::value; ++l) {
-            const Real dx = x[l] - xk, dy = y[l] - yk;
-            const Real wk = kernel_at.W(std::sqrt(dx * dx + dy * dy)) * volume[l];
-            const Real w = l >= first && l < last ? wk : Real(0);
-            const Real f = value[l] - p_ref;
-            a0[l] += w;
-            a1[l] += w * dx;
-            a2[l] += w * dy;
-            a3[l] += w * dx * dx;
-            a4[l] += w * dx * dy;
-            a5[l] += w * dy * dy;
-            a6[l] += w * f;
-            a7[l] += w * dx * f;
-            a8[l] += w * dy * f;
         }
     }
 
