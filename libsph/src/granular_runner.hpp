@@ -192,7 +192,7 @@ public: // the time loop's callbacks
            << "  \"time\": " << config::format_real(sum.time)
            << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
            << ",\n  \"wall_time\": " << config::format_real(wall)
-           << ",\n  \"soil_particles\": " << sum.particles
+           << ",\n  \"soil_particles\": " << solver_.soil().size()
            << ",\n  \"wall_particles\": " << solver_.wall().size() << water_json()
            << ",\n  \"threads\": " << omp_get_max_threads()
            << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
