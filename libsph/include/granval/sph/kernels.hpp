@@ -33,9 +33,9 @@ struct WendlandC2 {
         return sigma() * Real(-5) * a * a * a / (h * h);
     }
     /// W and F with 1/h and the normalisations taken out of the pair loop: the same functions without their
-    /// divisions, equal to W and F to rounding, held by value. Pair loops evaluate them for every candidate;
-    /// the divisions were the slowest instructions there, and through a reference to the kernel the
-    /// compiler must reload h after every store of the loop (it may alias), so it cannot hoist them itself.
+    /// divisions, equal to W and F to rounding. Pair loops evaluate them for every candidate (the divisions
+    /// were the slowest instructions there) and should take the evaluator by value: a block loop that read
+    /// it through a reference did not vectorise (GCC: "no vectype" for the loads of its fields).
     struct Evaluator {
         Real inv_h, w_coefficient, f_coefficient;
         [[nodiscard]] constexpr Real W(Real r) const {
