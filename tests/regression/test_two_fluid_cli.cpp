@@ -50,6 +50,10 @@ PorePressureRun run_case(const std::string& name) {
     const std::string js = read_text(out / "run.json");
     EXPECT_NE(js.find("\"status\": \"complete\""), std::string::npos) << js;
     EXPECT_NE(js.find("\"submerged\": true"), std::string::npos) << js;
+    // Each phase's own count (a 6 x 8 cm column and 0.24 x 0.10 m of water at dx = 5 mm); soil_particles once
+    // counted the water too.
+    EXPECT_NE(js.find("\"soil_particles\": 192,"), std::string::npos) << js;
+    EXPECT_NE(js.find("\"water_particles\": 960,"), std::string::npos) << js;
     const auto probes = read_csv(out / "probes.csv");
     EXPECT_EQ(probes.count("excess_pore_pressure_0"), 1u);
     EXPECT_EQ(probes.at("t").size(), pe.size());
