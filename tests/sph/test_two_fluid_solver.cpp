@@ -78,6 +78,25 @@ TEST(TwoFluidSolver, ColumnInHydrostaticWaterFeelsExactlyItsBuoyantWeight) {
     }
 }
 
+TEST(TwoFluidSolver, InFloatTheColumnFeelsItsBuoyantWeightToAFewPartsIn100000) {
+    // The float build sums the fit's moments in float lanes (pressure_fit.hpp), the solve is in double: the
+    // buoyancy must stay as exact as the walls' extrapolation allows (0.22 Pa/m of 9 810 here, measured).
+    TwoFluidSolver<2, float, CubicSpline<2, float>> solver(submerged_case());
+    solver.initialise();
+    const double rho_l = 1000.0, g = 9.81, level = 0.06;
+    solver.impose_pressure([&](float, float y) { return static_cast<float>(rho_l * g * (level - y)); });
+    const auto& gp = solver.soil_pore_pressure_gradient();
+    const auto& s = solver.soil();
+    ASSERT_GT(s.size(), 50u);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+        worst = std::max(worst, std::abs(static_cast<double>(gp[0][k])));
+        worst = std::max(worst, std::abs(static_cast<double>(gp[1][k]) + rho_l * g));
+    }
+    RecordProperty("worst_gradient_error_Pa_per_m", std::to_string(worst));
+    EXPECT_LT(worst, 1e-4 * rho_l * g) << "Pa/m, largest error of grad p over the soil particles";
+}
+
 TEST(TwoFluidSolver, InitialWaterIsHydrostaticAndFillsThePores) {
     Solver solver(submerged_case());
     solver.initialise();

@@ -3,9 +3,10 @@
 // weighted least-squares linear fit LinearFit2 of the pressures of nearby water and wall particles, weights
 // V_j W_ij, its nine moments summed in lane blocks (pair_blocks.hpp) and solved in double. The fit is of
 // p - p_ref, p_ref a reference pressure at the point given by the caller (the clear-water hydrostatic one):
-// the samples then differ from it by the excess pressure and rho g |x_j - x_i| (tens of Pa, not the kPa of
-// p), so the moments can be summed in Real lanes without losing the gradient to cancellation. Acts on: one
-// point; from: the given source sets.
+// the summed values are then the local variation (the excess pressure and rho g |x_j - x_i|, tens of Pa), so
+// the rounding of float sums does not grow with depth. At the tank's 0.1 m it does not matter yet: the float
+// fit of a hydrostatic field is within 0.22 Pa/m of 9 810 Pa/m with and without the shift (test
+// InFloatTheColumnFeelsItsBuoyantWeight...). Acts on: one point; from: the given source sets.
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/pair_blocks.hpp"
