@@ -179,8 +179,13 @@ public:
     /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that
     /// of clear water at rest at the same depth (MODEL.md sec. 1).
     [[nodiscard]] Real excess_pressure(std::size_t i) const {
-        return water_.p[i] - eos_.reference_density * static_cast<Real>(case_.gravity) *
-                                 (static_cast<Real>(case_.water_level) - water_.x[1][i]);
+        return water_.p[i] - clear_water_pressure(water_.x[1][i]);
+    }
+
+    /// rho~_0 g (water_level - y): the pressure of clear water at rest at height y (Pa).
+    [[nodiscard]] Real clear_water_pressure(Real y) const {
+        return eos_.reference_density * static_cast<Real>(case_.gravity) *
+               (static_cast<Real>(case_.water_level) - y);
     }
 
     /// Statistics over the water particles inside the granular mass: where the interpolated solid fraction
@@ -472,8 +477,6 @@ private:
         }
         soil_p_.resize(ns);
         const auto kernel_at = kernel_.evaluator();
-        const Real rho_g = eos_.reference_density * static_cast<Real>(case_.gravity);
-        const Real level = static_cast<Real>(case_.water_level);
         const FitSource<Real> water{water_.x[0].data(), water_.x[1].data(), volume_.data(),
                                     water_.p.data(),    water_.size(),      &water_cells_};
         const FitSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_volume_.data(),
@@ -482,7 +485,7 @@ private:
 #pragma omp parallel for schedule(dynamic, 64) if (ns > kSoilParallelThreshold)
         for (std::size_t k = 0; k < ns; ++k) {
             const Real xk = s.x[0][k], yk = s.x[1][k];
-            const auto r = fit_pressure(kernel_at, xk, yk, rho_g * (level - yk), {water, walls});
+            const auto r = fit_pressure(kernel_at, xk, yk, clear_water_pressure(yk), {water, walls});
             if (!r.ok) { // no water around: no buoyancy (reported by the pore-pressure field as 0)
                 soil_p_[k] = 0;
                 for (int d = 0; d < Dim; ++d)
