@@ -36,55 +36,43 @@ struct FractionSource {
 };
 
 namespace detail {
-/// What a kernel_sum_block adds besides sum_k W_k a_k: nothing, sum_k W_k b_k, or sum_k W_k.
-enum class SecondSum { None, Field, Weight };
-
-/// One lane block (pair_blocks.hpp) of sum_k W_k a_k and the second sum; the arrays start at the block's
-/// first candidate. W is 0 beyond the support (the clamp of the kernel).
-template <SecondSum B, class Real, class Evaluator, class Lanes>
+/// One lane block (pair_blocks.hpp) of sum_k W_k a_k and, with Weights, sum_k W_k; the arrays start at the
+/// block's first candidate. W is 0 beyond the support (the clamp of the kernel).
+template <bool Weights, class Real, class Evaluator, class Lanes>
 inline void kernel_sum_block(const Evaluator kernel_at, Real xi, Real yi, Lanes lanes, const Real* sx,
-                             const Real* sy, const Real* a, const Real* b, int first, int last, Real* acc_a,
-                             Real* acc_b) {
+                             const Real* sy, const Real* a, int first, int last, Real* acc_a, Real* acc_w) {
 #pragma omp simd
     for (int l = 0; l < decltype(lanes)::value; ++l) {
         const Real dx = xi - sx[l], dy = yi - sy[l];
         const Real wk = kernel_at.W(std::sqrt(dx * dx + dy * dy));
         const Real w = l >= first && l < last ? wk : Real(0);
         acc_a[l] += w * a[l];
-        if constexpr (B == SecondSum::Field) acc_b[l] += w * b[l];
-        if constexpr (B == SecondSum::Weight) acc_b[l] += w;
+        if constexpr (Weights) acc_w[l] += w;
     }
 }
 
-/// sum_k W(|x_i - x_k|) factor_k over one source, and sum_k W b_k (b = nullptr: sum_k W) into *sum_b when
-/// sum_b is given.
+/// sum_k W(|x_i - x_k|) factor_k over one source, and sum_k W into *weight_sum when it is given.
 template <class Real, class Evaluator>
 inline Real kernel_sums(const Evaluator& kernel_at, Real xi, Real yi, const FractionSource<Real>& src,
-                        std::type_identity_t<const Real*> b = nullptr,
-                        std::type_identity_t<Real*> sum_b = nullptr) {
+                        std::type_identity_t<Real*> weight_sum = nullptr) {
     constexpr std::size_t W = kPairLanes<Real>;
     alignas(64) Real acc_a[W] = {};
-    alignas(64) Real acc_b[W] = {};
+    alignas(64) Real acc_w[W] = {};
     src.cells->for_each_range({{xi, yi}}, [&](std::size_t begin, std::size_t end) {
         for_each_block<Real>(begin, end, src.size, [&](auto lanes, std::size_t start, int first, int last) {
             const Real *const sx = src.x + start, *const sy = src.y + start, *const a = src.factor + start;
-            if (!sum_b)
-                kernel_sum_block<SecondSum::None>(kernel_at, xi, yi, lanes, sx, sy, a, a, first, last, acc_a,
-                                                  acc_b);
-            else if (b)
-                kernel_sum_block<SecondSum::Field>(kernel_at, xi, yi, lanes, sx, sy, a, b + start, first,
-                                                   last, acc_a, acc_b);
+            if (weight_sum)
+                kernel_sum_block<true>(kernel_at, xi, yi, lanes, sx, sy, a, first, last, acc_a, acc_w);
             else
-                kernel_sum_block<SecondSum::Weight>(kernel_at, xi, yi, lanes, sx, sy, a, a, first, last,
-                                                    acc_a, acc_b);
+                kernel_sum_block<false>(kernel_at, xi, yi, lanes, sx, sy, a, first, last, acc_a, acc_w);
         });
     });
-    Real sa = 0, sb = 0;
+    Real sa = 0, sw = 0;
     for (std::size_t l = 0; l < W; ++l) {
         sa += acc_a[l];
-        sb += acc_b[l];
+        sw += acc_w[l];
     }
-    if (sum_b) *sum_b = sb;
+    if (weight_sum) *weight_sum = sw;
     return sa;
 }
 } // namespace detail
@@ -118,7 +106,7 @@ template <class Real, class Evaluator>
     if (!(phis > Real(0))) return Real(1);
     Real norm = detail::kernel_sums(kernel_at, xi, yi, water);
     Real wall_w = 0;
-    phis += wall_volume * detail::kernel_sums(kernel_at, xi, yi, walls, nullptr, &wall_w);
+    phis += wall_volume * detail::kernel_sums(kernel_at, xi, yi, walls, &wall_w);
     norm += wall_volume * wall_w;
     return std::clamp(Real(1) - phis / norm, floor, Real(1));
 }

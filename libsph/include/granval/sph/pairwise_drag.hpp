@@ -57,16 +57,15 @@ struct DragWaterArrays {
 /// l of acc. Series: every dt/tau_kj is known to be <= kRelaxedSeriesBound, so the relaxed fraction is the
 /// library-free series and the block vectorises; otherwise relaxed_fraction() per pair. Inactive lanes
 /// neither read nor write dv: they may belong to another band's water.
-template <bool Series, class Real, class Kernel, class Lanes>
-inline void drag_block(const Kernel& kernel, const DragSoilParticle<Real> k, const DragWaterArrays<Real> w,
-                       Lanes lanes, std::size_t start, int first, int last, Real* dvx, Real* dvy, Real* acc_x,
-                       Real* acc_y) {
+template <bool Series, class Real, class Evaluator, class Lanes>
+inline void drag_block(const Evaluator kernel_at, const DragSoilParticle<Real> k,
+                       const DragWaterArrays<Real> w, Lanes lanes, std::size_t start, int first, int last,
+                       Real* dvx, Real* dvy, Real* acc_x, Real* acc_y) {
     const Real *const wx = w.x + start, *const wy = w.y + start, *const wvx = w.vx + start,
                       *const wvy = w.vy + start;
     const Real *const winv = w.inv_rho + start, *const wvol = w.volume + start,
                       *const wrt = w.intrinsic_density + start;
     Real *const dx_out = dvx + start, *const dy_out = dvy + start;
-    const auto kernel_at = kernel.evaluator();
     // check-vectorised: the Series = false instantiation stays scalar (relaxed_fraction() calls libm's expm1)
 #pragma omp simd
     for (int l = 0; l < decltype(lanes)::value; ++l) {
@@ -120,6 +119,7 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                                              water_intrinsic_density};
     // Bounds of rho~_j and 1/rho_j over the reachable water, for the per-particle bound of dt/tau_kj.
     Real max_intrinsic = 0, max_inv_rho = 0;
+    const auto kernel_at = kernel.evaluator();                                        // once, not per block
     const Real rate_per_porosity2 = dt * drag.coefficient(Real(1), Real(1), gravity); // dt g / k
 #pragma omp parallel if (ns > kSoilParallelThreshold)
     {
@@ -156,10 +156,10 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                         detail::for_each_block<Real>(
                             b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
                                 if (series)
-                                    detail::drag_block<true>(kernel, sk, warr, lanes, start, first, last, dvx,
-                                                             dvy, acc_x, acc_y);
+                                    detail::drag_block<true>(kernel_at, sk, warr, lanes, start, first, last,
+                                                             dvx, dvy, acc_x, acc_y);
                                 else
-                                    detail::drag_block<false>(kernel, sk, warr, lanes, start, first, last,
+                                    detail::drag_block<false>(kernel_at, sk, warr, lanes, start, first, last,
                                                               dvx, dvy, acc_x, acc_y);
                             });
                     });
