@@ -12,10 +12,14 @@
 //                      (tension), 0 otherwise; f_ij = W(r_ij)/W(dx), n = 4 (Gray, Monaghan & Swift 2001,
 //                      Comput. Methods Appl. Mech. Eng. 190, 6641, Eqs. 4.12-4.16; Bui et al. 2008 Eq. 40)
 // Walls enter with their extrapolated stress, fixed mass and density, their ghost velocity and R = 0
-// (soil_wall_boundary.hpp). The loops run branch-free over whole candidate ranges (the kernel is zero beyond
-// its support and every term vanishes for j = i), so they vectorise.
+// (soil_wall_boundary.hpp). The loops run branch-free over lane blocks of the candidate ranges (the kernel is
+// zero beyond its support and every term vanishes for j = i), so they vectorise; the blocks' lane sums
+// (pair_blocks.hpp) replaced a simd reduction per range and its scalar remainder, which had made the soil's
+// momentum cost five times the water's per particle (two-fluid step 1.16x faster in float,
+// docs/benchmarks.md).
 #include "granval/sph/models/stress.hpp"
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/pair_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -52,46 +56,63 @@ struct SoilMomentumParameters {
 };
 
 /// Velocity gradient L_i (into L_out) and continuity drho_i/dt (into drho_out) of the n soil particles, from
-/// the soil (cell list soil_cells) and the walls (wall_cells).
+/// the soil (cell list soil_cells) and the wall_count walls (wall_cells).
 template <int Dim, class Real, class Kernel>
 void soil_velocity_gradient_and_density_rate(const Kernel& kernel, const SoilKinematicSource<Real>& soil,
                                              std::size_t n, const CellList<Dim, Real>& soil_cells,
-                                             const SoilKinematicSource<Real>& wall,
+                                             const SoilKinematicSource<Real>& wall, std::size_t wall_count,
                                              const CellList<Dim, Real>& wall_cells,
                                              VelocityGradient<2, Real>* L_out, Real* drho_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
+    constexpr std::size_t W = detail::kPairLanes<Real>;
     const auto kernel_at = kernel.evaluator(); // by value: no divisions, hoisted (kernels.hpp)
 #pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
     for (std::size_t i = 0; i < n; ++i) {
         const Real xi = soil.x[i], yi = soil.y[i], vxi = soil.vx[i], vyi = soil.vy[i];
-        Real l00 = 0, l01 = 0, l10 = 0, l11 = 0, drho = 0;
-        // the candidates [b, e) of one source set (v: the soil's, or the walls' ghost velocity);
+        // lane sums of L (00, 01, 10, 11) and of drho (pair_blocks.hpp)
+        alignas(64) Real s00[W] = {}, s01[W] = {}, s10[W] = {}, s11[W] = {}, sd[W] = {};
+        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity);
         // dv = v_j - v_i, grad_i W = F (x_i - x_j)
-        auto range = [&](std::size_t b, std::size_t e, const SoilKinematicSource<Real>& src) {
-            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
-            const Real *const sm = src.m, *const svol = src.volume;
-            Real s00 = 0, s01 = 0, s10 = 0, s11 = 0, sd = 0;
-#pragma omp simd reduction(+ : s00, s01, s10, s11, sd)
-            for (std::size_t j = b; j < e; ++j) {
-                const Real dx = xi - sx[j], dy = yi - sy[j];
-                const Real dvx = svx[j] - vxi, dvy = svy[j] - vyi;
-                const Real F = kernel_at.F(std::sqrt(dx * dx + dy * dy));
-                const Real vF = svol[j] * F;
-                s00 += vF * dvx * dx;
-                s01 += vF * dvx * dy;
-                s10 += vF * dvy * dx;
-                s11 += vF * dvy * dy;
-                sd -= sm[j] * (dvx * dx + dvy * dy) * F;
+        auto block = [&](auto lanes, std::size_t start, int first, int last,
+                         const SoilKinematicSource<Real> src, Real* a00, Real* a01, Real* a10, Real* a11,
+                         Real* ad) {
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const sm = src.m + start, *const svol = src.volume + start;
+#pragma omp simd
+            for (int l = 0; l < decltype(lanes)::value; ++l) {
+                const Real dx = xi - sx[l], dy = yi - sy[l];
+                const Real dvx = svx[l] - vxi, dvy = svy[l] - vyi;
+                const Real F0 = kernel_at.F(std::sqrt(dx * dx + dy * dy));
+                const Real F = l >= first && l < last ? F0 : Real(0);
+                const Real vF = svol[l] * F;
+                a00[l] += vF * dvx * dx;
+                a01[l] += vF * dvx * dy;
+                a10[l] += vF * dvy * dx;
+                a11[l] += vF * dvy * dy;
+                ad[l] -= sm[l] * (dvx * dx + dvy * dy) * F;
             }
-            l00 += s00;
-            l01 += s01;
-            l10 += s10;
-            l11 += s11;
-            drho += sd;
         };
         const Vec<Dim, Real> pos{{xi, yi}};
-        soil_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { range(b, e, soil); });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) { range(b, e, wall); });
+        auto visit = [&](const CellList<Dim, Real>& cells, std::size_t count,
+                         const SoilKinematicSource<Real>& src) {
+            cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                detail::for_each_block<Real>(
+                    b, e, count, [&](auto lanes, std::size_t start, int first, int last) {
+                        block(lanes, start, first, last, src, s00, s01, s10, s11, sd);
+                    });
+            });
+        };
+        visit(soil_cells, n, soil);
+        visit(wall_cells, wall_count, wall);
+        Real l00 = 0, l01 = 0, l10 = 0, l11 = 0, drho = 0;
+        for (std::size_t l = 0; l < W; ++l) {
+            l00 += s00[l];
+            l01 += s01[l];
+            l10 += s10[l];
+            l11 += s11[l];
+            drho += sd[l];
+        }
         VelocityGradient<2, Real> L;
         L(0, 0) = l00;
         L(0, 1) = l01;
@@ -103,67 +124,87 @@ void soil_velocity_gradient_and_density_rate(const Kernel& kernel, const SoilKin
 }
 
 /// The momentum's pair sum (artificial viscosity and stress included, no gravity) of the n soil particles
-/// into ax_out, ay_out, from the soil (soil_cells) and the walls (wall_cells); floor_x_out, floor_y_out get
-/// the share of it from the wall particles whose wall_on_floor is 1 (0 for the others), the floor force that
-/// coulomb_floor_friction completes (soil_wall_boundary.hpp).
+/// into ax_out, ay_out, from the soil (soil_cells) and the wall_count walls (wall_cells); floor_x_out,
+/// floor_y_out get the share of it from the wall particles whose wall_on_floor is 1 (0 for the others), the
+/// floor force that coulomb_floor_friction completes (soil_wall_boundary.hpp).
 template <int Dim, class Real, class Kernel>
 void soil_momentum_rate(const Kernel& kernel, const SoilMomentumParameters<Real>& par,
                         const SoilStressSource<Real>& soil, std::size_t n,
                         const CellList<Dim, Real>& soil_cells, const SoilStressSource<Real>& wall,
-                        const Real* wall_on_floor, const CellList<Dim, Real>& wall_cells, Real* ax_out,
-                        Real* ay_out, Real* floor_x_out, Real* floor_y_out) {
+                        std::size_t wall_count, const Real* wall_on_floor,
+                        const CellList<Dim, Real>& wall_cells, Real* ax_out, Real* ay_out, Real* floor_x_out,
+                        Real* floor_y_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
     const Real h = kernel.h, eta2 = Real(0.01) * h * h;
     const auto kernel_at = kernel.evaluator();
     // Pi_ij = -alpha c h v.x / ((r^2 + eta^2) (rho_i + rho_j) / 2)
     const Real two_alpha_c_h = Real(2) * par.artificial_viscosity * par.wave_speed * h;
     const Real inv_wdx = Real(1) / par.w_dx;
+    constexpr std::size_t W = detail::kPairLanes<Real>;
 #pragma omp parallel for schedule(static) if (n > kSoilParallelThreshold)
     for (std::size_t i = 0; i < n; ++i) {
         const Real xi = soil.x[i], yi = soil.y[i], vxi = soil.vx[i], vyi = soil.vy[i], rhoi = soil.rho[i];
         const Real Sxx = soil.sxx[i], Syy = soil.syy[i], Sxy = soil.sxy[i];
         const Real Rxx = soil.rxx[i], Ryy = soil.ryy[i], Rxy = soil.rxy[i];
-        Real ax = 0, ay = 0, floor_x = 0, floor_y = 0;
-        // momentum of the candidates [b, e) of one source set (v: the soil's, or the walls' ghost
-        // velocity); with the walls' floor flags, also the floor's share of it
-        auto range = [&](auto walls, std::size_t b, std::size_t e, const SoilStressSource<Real>& src) {
-            const Real *const sx = src.x, *const sy = src.y, *const svx = src.vx, *const svy = src.vy;
-            const Real *const sm = src.m, *const srho = src.rho;
-            const Real *const sxx = src.sxx, *const syy = src.syy, *const sxy = src.sxy;
-            const Real *const rxx = src.rxx, *const ryy = src.ryy, *const rxy = src.rxy;
-            [[maybe_unused]] const Real* const on_floor = wall_on_floor;
-            Real sum_x = 0, sum_y = 0, sum_fx = 0, sum_fy = 0;
-#pragma omp simd reduction(+ : sum_x, sum_y, sum_fx, sum_fy)
-            for (std::size_t j = b; j < e; ++j) {
-                const Real dx = xi - sx[j], dy = yi - sy[j];
+        // lane sums of the force and of the floor's share of it (pair_blocks.hpp)
+        alignas(64) Real acc_x[W] = {}, acc_y[W] = {}, acc_fx[W] = {}, acc_fy[W] = {};
+        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity); with the
+        // walls' floor flags, also the floor's share of the force
+        auto block = [&](auto walls, auto lanes, std::size_t start, int first, int last,
+                         const SoilStressSource<Real> src, const Real* floor_flags, Real* sum_x, Real* sum_y,
+                         Real* sum_fx, Real* sum_fy) {
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const sm = src.m + start, *const srho = src.rho + start;
+            const Real *const sxx = src.sxx + start, *const syy = src.syy + start,
+                              *const sxy = src.sxy + start;
+            const Real *const rxx = src.rxx + start, *const ryy = src.ryy + start,
+                              *const rxy = src.rxy + start;
+            [[maybe_unused]] const Real* const on_floor = floor_flags + start;
+#pragma omp simd
+            for (int l = 0; l < decltype(lanes)::value; ++l) {
+                const Real dx = xi - sx[l], dy = yi - sy[l];
                 const Real r2 = dx * dx + dy * dy;
                 const Real r = std::sqrt(r2);
-                const Real vr = std::min(Real(0), (vxi - svx[j]) * dx + (vyi - svy[j]) * dy);
-                const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + srho[j]));
+                const Real vr = std::min(Real(0), (vxi - svx[l]) * dx + (vyi - svy[l]) * dy);
+                const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + srho[l]));
                 const Real f = kernel_at.W(r) * inv_wdx;
                 const Real f4 = (f * f) * (f * f);
-                const Real txx = Sxx + sxx[j] + f4 * (Rxx + rxx[j]) - pi;
-                const Real tyy = Syy + syy[j] + f4 * (Ryy + ryy[j]) - pi;
-                const Real txy = Sxy + sxy[j] + f4 * (Rxy + rxy[j]);
-                const Real mF = sm[j] * kernel_at.F(r);
+                const Real txx = Sxx + sxx[l] + f4 * (Rxx + rxx[l]) - pi;
+                const Real tyy = Syy + syy[l] + f4 * (Ryy + ryy[l]) - pi;
+                const Real txy = Sxy + sxy[l] + f4 * (Rxy + rxy[l]);
+                const Real mF0 = sm[l] * kernel_at.F(r);
+                const Real mF = l >= first && l < last ? mF0 : Real(0);
                 const Real fx = mF * (txx * dx + txy * dy), fy = mF * (txy * dx + tyy * dy);
-                sum_x += fx;
-                sum_y += fy;
+                sum_x[l] += fx;
+                sum_y[l] += fy;
                 if constexpr (decltype(walls)::value) {
-                    sum_fx += on_floor[j] * fx;
-                    sum_fy += on_floor[j] * fy;
+                    sum_fx[l] += on_floor[l] * fx;
+                    sum_fy[l] += on_floor[l] * fy;
                 }
             }
-            ax += sum_x;
-            ay += sum_y;
-            floor_x += sum_fx;
-            floor_y += sum_fy;
         };
         const Vec<Dim, Real> pos{{xi, yi}};
-        soil_cells.for_each_range(
-            pos, [&](std::size_t b, std::size_t e) { range(std::false_type{}, b, e, soil); });
-        wall_cells.for_each_range(pos,
-                                  [&](std::size_t b, std::size_t e) { range(std::true_type{}, b, e, wall); });
+        soil_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                block(std::false_type{}, lanes, start, first, last, soil, /*floor flags, unread:*/ soil.x,
+                      acc_x, acc_y, acc_fx, acc_fy);
+            });
+        });
+        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, wall_count,
+                                         [&](auto lanes, std::size_t start, int first, int last) {
+                                             block(std::true_type{}, lanes, start, first, last, wall,
+                                                   wall_on_floor, acc_x, acc_y, acc_fx, acc_fy);
+                                         });
+        });
+        Real ax = 0, ay = 0, floor_x = 0, floor_y = 0;
+        for (std::size_t l = 0; l < W; ++l) {
+            ax += acc_x[l];
+            ay += acc_y[l];
+            floor_x += acc_fx[l];
+            floor_y += acc_fy[l];
+        }
         ax_out[i] = ax;
         ay_out[i] = ay;
         floor_x_out[i] = floor_x;

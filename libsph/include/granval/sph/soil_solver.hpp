@@ -394,8 +394,8 @@ private:
                                              soil_.v[1].data(), soil_.m.data(),    soil_volume_.data()};
         const SoilKinematicSource<Real> wall{wall_.x[0].data(),  wall_.x[1].data(), ghost_v_[0].data(),
                                              ghost_v_[1].data(), wall_.m.data(),    wall_volume_.data()};
-        soil_velocity_gradient_and_density_rate(kernel_, soil, n, soil_cells_, wall, wall_cells_, L_.data(),
-                                                soil_.drho.data());
+        soil_velocity_gradient_and_density_rate(kernel_, soil, n, soil_cells_, wall, nw, wall_cells_,
+                                                L_.data(), soil_.drho.data());
     }
 
     void update_stress(Real dt) {
@@ -467,7 +467,7 @@ private:
         };
         soil_momentum_rate(kernel_, {static_cast<Real>(case_.soil.artificial_viscosity), wave_speed_, w_dx_},
                            source(soil_, soil_.v, soil_sr_), n, soil_cells_,
-                           source(wall_, ghost_v_, wall_sr_), wall_floor_.data(), wall_cells_,
+                           source(wall_, ghost_v_, wall_sr_), wall_.size(), wall_floor_.data(), wall_cells_,
                            soil_.a[0].data(), soil_.a[1].data(), floor_f_[0].data(), floor_f_[1].data());
 #pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
