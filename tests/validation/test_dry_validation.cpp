@@ -49,15 +49,24 @@ std::pair<double, double> band(double a) {
 const std::string kE15 = "--set soil.youngs_modulus=15e6";
 } // namespace
 
+// At Table I's E = 150 MPa (docs/validation.md, session 10: E acts through the artificial viscosity alpha c
+// h, so the reduced E is not neutral here). The a = 0.5 column at dx = 2 mm: 15 particles high (at 4 mm it is
+// a wedge of a few particles and runs out 8 % short of the band). About 15 minutes on one core.
 TEST(DryValidation, RunoutAndHeightFollowTheLaws) {
-    for (const auto& [a, file] : std::vector<std::pair<double, std::string>>{
-             {0.5, "dry_a0.5.toml"}, {4.0 / 3.0, "dry_loose.toml"}, {3.0, "dry_a3.toml"}}) {
-        const Deposit d = run_case("dry_val_a" + std::to_string(a), file, 0.004, kE15);
-        const auto [lo, hi] = band(a);
-        EXPECT_GE(d.runout, lo) << "a = " << a;
-        EXPECT_LE(d.runout, hi) << "a = " << a;
-        if (a < 1.15) {
-            EXPECT_NEAR(d.height, a, 0.004 / 0.06) << "H_inf = H0 (to one particle spacing) below a = 1.15";
+    struct Column {
+        double a;
+        std::string file;
+        double dx;
+    };
+    for (const Column& c : std::vector<Column>{{0.5, "dry_a0.5.toml", 0.002},
+                                               {4.0 / 3.0, "dry_loose.toml", 0.004},
+                                               {3.0, "dry_a3.toml", 0.004}}) {
+        const Deposit d = run_case("dry_val_a" + std::to_string(c.a), c.file, c.dx, "");
+        const auto [lo, hi] = band(c.a);
+        EXPECT_GE(d.runout, lo) << "a = " << c.a;
+        EXPECT_LE(d.runout, hi) << "a = " << c.a;
+        if (c.a < 1.15) {
+            EXPECT_NEAR(d.height, c.a, c.dx / 0.06) << "H_inf = H0 (to one particle spacing) below a = 1.15";
         }
     }
 }
