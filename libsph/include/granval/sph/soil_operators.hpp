@@ -160,7 +160,9 @@ void soil_momentum_rate(const Kernel& kernel, const SoilMomentumParameters<Real>
                               *const sxy = src.sxy + start;
             const Real *const rxx = src.rxx + start, *const ryy = src.ryy + start,
                               *const rxy = src.rxy + start;
-            [[maybe_unused]] const Real* const on_floor = floor_flags + start;
+            // the floor flags exist for the walls only (the soil passes nullptr, never offset)
+            [[maybe_unused]] const Real* const on_floor =
+                decltype(walls)::value ? floor_flags + start : nullptr;
 #pragma omp simd
             for (int l = 0; l < decltype(lanes)::value; ++l) {
                 const Real dx = xi - sx[l], dy = yi - sy[l];
@@ -187,8 +189,8 @@ void soil_momentum_rate(const Kernel& kernel, const SoilMomentumParameters<Real>
         const Vec<Dim, Real> pos{{xi, yi}};
         soil_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
             detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                block(std::false_type{}, lanes, start, first, last, soil, /*floor flags, unread:*/ soil.x,
-                      acc_x, acc_y, acc_fx, acc_fy);
+                block(std::false_type{}, lanes, start, first, last, soil, nullptr, acc_x, acc_y, acc_fx,
+                      acc_fy);
             });
         });
         wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
