@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Validation runs of the submerged collapse (docs/validation.md "Submerged collapse"): the paper's water and
 # glycerine cases, the column at rest, K3 = 0 and a lower k, at a coarse resolution, then one summary table.
-#   scripts/validate-two-fluid.sh [OUT_DIR] [DX] [E]      (defaults: /tmp/granval-two-fluid, 0.005 m, 15e6 Pa)
-# Two runs at a time, one thread each; about 50 min in all on 2 cores at the defaults. A run whose
+#   scripts/validate-two-fluid.sh [OUT_DIR] [DX] [E]      (defaults: /tmp/granval-two-fluid, 0.005 m, the case
+#                                                          files' E, Table I's 150 MPa)
+# Two runs at a time, one thread each; about 2.5 h in all on 2 cores at the defaults (E = 15e6: 50 min, but a
+# 3.2x smaller numerical dissipation alpha c h than Table I's, docs/validation.md). A run whose
 # OUT_DIR/NAME/run.json exists is not repeated (delete that folder to rerun it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -10,9 +12,9 @@ exe="$root/build/apps/granval"
 [ -x "$exe" ] || "$root/scripts/build.sh" >/dev/null
 out=${1:-/tmp/granval-two-fluid}
 dx=${2:-0.005}
-E=${3:-15e6}
+E=${3:-}
 mkdir -p "$out"
-common="--dx $dx --quiet --set soil.youngs_modulus=$E --set sph.threads=1 --set output.interval=0.02"
+common="--dx $dx --quiet --set sph.threads=1 --set output.interval=0.02${E:+ --set soil.youngs_modulus=$E}"
 run() { # name case end [extra --set ...]
   local name=$1 case=$2 end=$3; shift 3
   [ -f "$out/$name/run.json" ] && return 0

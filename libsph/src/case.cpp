@@ -109,11 +109,15 @@ const config::Schema& case_schema() {
         s.add({.key = "fluid.dynamic_viscosity", .kind = Kind::Real, .unit = "Pa s",
                .doc = "dynamic viscosity mu (water 1e-3, glycerine solution of the paper 1.2e-2)", .default_value = 1e-3,
                .min = 0.0});
-        s.add({.key = "fluid.sound_speed", .kind = Kind::Real, .unit = "m/s",
-               .doc = "numerical sound speed c0 of the Tait equation; 0 = automatic: 10 sqrt(2 g H_water), and for a "
-                      "submerged column at least the P-wave speed of the soil, so that the pore pressure diffuses in "
-                      "L^2 rho~_l g / (k rho~_l c0^2), short against the collapse (docs/models.md)",
-               .default_value = 0.0, .min = 0.0});
+        s.add({.key = "fluid.sound_speed",
+               .kind = Kind::Real,
+               .unit = "m/s",
+               .doc = "numerical sound speed c0 of the Tait equation; 0 = automatic: 10 sqrt(2 g H_water), "
+                      "and for a submerged column at least 100 sqrt(g' H0), g' = g (rho~_s/rho~_l - 1) "
+                      "phi_s/phi_l, whatever E: the pore pressure diffuses 1e4 times faster than the grains "
+                      "settle (docs/models.md)",
+               .default_value = 0.0,
+               .min = 0.0});
         s.add({.key = "fluid.hydraulic_conductivity", .kind = Kind::Real, .unit = "m/s",
                .doc = "hydraulic conductivity k of the submerged column in the Darcy drag C_d = phi_l^2 rho~_l g / k "
                       "(Eqs. 13-14; Table I: 5e-4 water, 5e-5 glycerine solution); 0 = Kozeny-Carman (Eq. 15) from "
@@ -191,6 +195,18 @@ const config::Schema& case_schema() {
 
 double automatic_sound_speed(double gravity, double water_height) {
     return 10.0 * std::sqrt(2.0 * std::max(gravity, 1e-12) * std::max(water_height, 1e-12));
+}
+
+// The pore water's c0 (docs/models.md, "Sound speed"): the pore pressure diffuses through the column of
+// height H0 in t_d = phi_l g H0^2 / (k c0^2) (the weakly compressible water is far softer than the skeleton);
+// the grains settle through the water, drag against buoyant weight (Eqs. 13-14), at w = k (rho~_s/rho~_l - 1)
+// phi_s / phi_l^2, i.e. over H0 in t_w = H0 / w. Both scale with 1/k, so their ratio t_d / t_w = g' H0 / c0^2
+// with g' = g (rho~_s/rho~_l - 1) phi_s / phi_l is the same for water and glycerine: a pore Mach number
+// sqrt(g' H0) / c0 of 0.01 keeps the pressure diffusion 1e4 times faster than the settling.
+double pore_sound_speed(double gravity, double density_ratio, double solid_fraction, double column_height) {
+    const double reduced_gravity = std::max(gravity, 1e-12) * std::max(density_ratio - 1.0, 1e-12) *
+                                   solid_fraction / (1.0 - solid_fraction);
+    return 100.0 * std::sqrt(reduced_gravity * column_height);
 }
 
 CaseSpec resolve_case(const config::Config& c) {
@@ -291,11 +307,9 @@ CaseSpec resolve_case(const config::Config& c) {
             pf.hydraulic_conductivity = n * n * n / (150.0 * phi * phi) * pf.grain_diameter * pf.grain_diameter *
                                         s.density * s.gravity / s.dynamic_viscosity;
         }
-        if (c.real("fluid.sound_speed") == 0.0) {
-            const double nu = so.poisson_ratio;
-            const double modulus = so.youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
-            s.sound_speed = std::max(s.sound_speed, std::sqrt(modulus / (so.density * so.solid_fraction)));
-        }
+        if (c.real("fluid.sound_speed") == 0.0)
+            s.sound_speed = std::max(s.sound_speed, pore_sound_speed(s.gravity, so.density / s.density,
+                                                                     so.solid_fraction, so.column_height));
     }
 
     s.dx = c.real("sph.dx");

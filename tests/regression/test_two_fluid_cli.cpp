@@ -21,13 +21,14 @@ struct PorePressureRun {
 };
 
 PorePressureRun run_case(const std::string& name) {
-    // dx = 5 mm (12 x 16 soil, 48 x 20 water particles), E = 15 MPa (a tenth of Table I: 3.2x longer elastic
-    // time steps, docs/validation.md), one thread: about 30 s each on a quiet core.
+    // dx = 5 mm (12 x 16 soil, 48 x 20 water particles), Table I's E = 150 MPa as the case files give it
+    // (the automatic pore-water c0 no longer follows E: 120 / 133 m/s), one thread: about 70 s each on a
+    // quiet core. Measured (session 11): column mean +98..+124 Pa loose, -66..-75 Pa dense over 0.05-0.3 s.
     const fs::path out = fresh_dir("two_fluid_" + name);
     const Result r =
         run("simulate " + source("data/cases/" + name + ".toml") + " --out " + out.string() +
             " --dx 0.005 --end-time 0.3 --quiet --set output.particles=false --set output.interval=0.01"
-            " --set soil.youngs_modulus=15e6 --set sph.threads=1");
+            " --set sph.threads=1");
     EXPECT_EQ(r.code, 0) << r.output;
     PorePressureRun p;
     p.diagnostics = read_csv(out / "diagnostics.csv");
@@ -105,7 +106,7 @@ TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
 
 TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
     // Covers the soil's checkpoint too (SoilSolver::save/restore: stress, plastic strain, solid fraction,
-    // gate).
+    // gate). E = 15 MPa only for speed: the checkpoint does not depend on it.
     const std::string args =
         "simulate " + source("data/cases/water_loose.toml") +
         " --dx 0.005 --end-time 0.08 --quiet --set output.particles=false --set output.interval=0.01"

@@ -255,7 +255,16 @@ TEST(TwoFluidCase, SubmergedKeysAndErrors) {
     const CaseSpec c = submerged_case();
     EXPECT_TRUE(c.submerged());
     EXPECT_DOUBLE_EQ(c.pore.hydraulic_conductivity, 5e-4);
-    EXPECT_GE(c.sound_speed, 20.0) << "at least the soil's P-wave speed";
+    // The pore water's automatic c0 = 100 sqrt(g' H0), g' = g (rho~_s/rho~_l - 1) phi_s / phi_l: 119.95 m/s
+    // for Table I's loose column of 8 cm, 132.88 m/s dense; the skeleton's stiffness does not enter it.
+    const double g_reduced =
+        9.81 * (c.soil.density / c.density - 1.0) * c.soil.solid_fraction / (1.0 - c.soil.solid_fraction);
+    EXPECT_NEAR(c.sound_speed, 100.0 * std::sqrt(g_reduced * c.soil.column_height), 1e-9);
+    EXPECT_NEAR(pore_sound_speed(9.81, 2.5, 0.55, 0.08), 119.95, 0.01);
+    EXPECT_NEAR(pore_sound_speed(9.81, 2.5, 0.60, 0.08), 132.88, 0.01);
+    EXPECT_DOUBLE_EQ(submerged_case({"soil.youngs_modulus=15e6"}).sound_speed,
+                     submerged_case({"soil.youngs_modulus=150e6"}).sound_speed);
+    EXPECT_DOUBLE_EQ(submerged_case({"fluid.sound_speed=60"}).sound_speed, 60.0) << "given, taken as it is";
     const CaseSpec kc =
         submerged_case({"fluid.hydraulic_conductivity=0", "soil.initial_solid_fraction=0.55"});
     EXPECT_TRUE(kc.pore.kozeny_carman);

@@ -1,9 +1,9 @@
 // Validation of the submerged collapse (docs/validation.md, "## Submerged collapse"): the behaviour Wang et
 // al. (2017) report for the two-fluid model, issue by issue: a column behind its gate stays at rest, loose
 // compacts (positive excess pore pressure) and dense dilates (negative), their collapse durations and ratio,
-// the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, E = 15 MPa as the dry validation; about 50 min on
-// 2 cores; not in CI (label validation). At the time of writing the durations, their ratio and the glycerine
-// slow-down fail, as docs/validation.md records.
+// the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, Table I's E = 150 MPa as the case files give it
+// (session 11; until then E = 15 MPa, a 3.2x smaller numerical dissipation alpha c h); about 2.5 h on 2
+// cores; not in CI (label validation). What passes and fails is recorded in docs/validation.md.
 #include "cli_helpers.hpp"
 
 #include <cmath>
@@ -31,7 +31,7 @@ CaseRun run_case(const std::string& name, const std::string& file, double end, c
     const fs::path out = fresh_dir("v2f_" + name);
     const Result r = run("simulate " + source("data/cases/" + file + ".toml") + " --out " + out.string() +
                          " --dx 0.005 --quiet --set output.particles=false --set output.interval=0.02"
-                         " --set soil.youngs_modulus=15e6 --set sph.threads=1 --end-time " +
+                         " --set sph.threads=1 --end-time " +
                          std::to_string(end) + " " + sets);
     EXPECT_EQ(r.code, 0) << r.output;
     CaseRun run;

@@ -91,4 +91,10 @@ CaseSpec resolve_case(const config::Config& cfg);
 /// which keeps density fluctuations near 1 % (Monaghan 1994).
 double automatic_sound_speed(double gravity, double water_height);
 
+/// Automatic sound speed of the pore water of a submerged column (m/s): 100 sqrt(g' H0), g' = g (rho~_s /
+/// rho~_l - 1) phi_s / phi_l the column's reduced gravity, H0 its height: the pore pressure then diffuses
+/// through the column 1e4 times faster than the grains settle through the water, for any k (docs/models.md).
+/// It does not depend on the skeleton's stiffness E.
+double pore_sound_speed(double gravity, double density_ratio, double solid_fraction, double column_height);
+
 } // namespace granval::sph
