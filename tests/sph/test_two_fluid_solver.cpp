@@ -156,6 +156,53 @@ TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {
     EXPECT_LT(worst, 0.03) << "largest change of one water particle's phi_l in one step of dx / 20";
 }
 
+TEST(TwoFluidSolver, WaterFractionIgnoresWhereTheWaterSitsAmongTheGrains) {
+    // Inside the column phi_l is the Shepard average of the soil (mixture_fraction.hpp), so moving pore
+    // water among the grains does not change it: one water particle moved by 0.3 dx off its soil partner,
+    // then the whole water lattice moved by a quarter of dx. Normalised by the water's kernel sum (until
+    // session 12), phi_s fell by 0.47 phi_s (0.3 / 1.2)^2 = 0.018 for the one particle (its own W(0) stays in
+    // the sum, its soil partner leaves) and by the lattice sums' ripple (~7e-4) for the shifted lattice: with
+    // stiff water, kPa of pressure from a fraction of dx of seepage.
+    Solver solver(submerged_case());
+    solver.initialise();
+    auto& w = solver.water();
+    const double dx = 0.004;
+    auto by_id = [&solver] {
+        const auto& water = solver.water();
+        std::vector<double> phi(water.size());
+        for (std::size_t i = 0; i < water.size(); ++i)
+            phi[static_cast<std::size_t>(water.id[i])] = solver.fluid_fraction()[i];
+        return phi;
+    };
+    auto interior = [&w](std::size_t i) { // two supports inside the column, above the floor
+        return w.x[0][i] > 0.01 && w.x[0][i] < 0.022 && w.x[1][i] > 0.01 && w.x[1][i] < 0.03;
+    };
+    const std::vector<double> before = by_id();
+    std::size_t moved = w.size();
+    for (std::size_t i = 0; i < w.size() && moved == w.size(); ++i)
+        if (interior(i)) moved = i;
+    ASSERT_LT(moved, w.size());
+    const long moved_id = w.id[moved];
+    w.x[0][moved] += 0.3 * dx;
+    solver.refresh();
+    const std::vector<double> one = by_id();
+    EXPECT_NEAR(one[static_cast<std::size_t>(moved_id)], before[static_cast<std::size_t>(moved_id)], 1e-5);
+    for (std::size_t i = 0; i < w.size(); ++i)
+        w.x[1][i] += 0.25 * dx;
+    solver.refresh();
+    const std::vector<double> shifted = by_id();
+    double worst = 0.0;
+    std::size_t counted = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        if (!interior(i)) continue;
+        const auto id = static_cast<std::size_t>(w.id[i]);
+        worst = std::max(worst, std::abs(shifted[id] - before[id]));
+        ++counted;
+    }
+    EXPECT_GE(counted, 6u);
+    EXPECT_LT(worst, 1e-5) << "largest change of an interior phi_l with the water lattice moved by dx / 4";
+}
+
 TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
     Solver solver(submerged_case());
     solver.initialise();

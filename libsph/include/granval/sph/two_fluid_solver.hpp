@@ -13,20 +13,22 @@
 // Volume fractions. Water and soil particles both carry APPARENT (partial) densities rho = phi rho~, so each
 // particle's volume m / rho is the mixture volume it stands for (dx^2 at the start, in and outside the
 // column alike; inside, water and soil particles overlap one to one as in the authors' code). The solid
-// fraction seen by water particle i is the SPH interpolation of the soil's solid fraction,
-//     phi_s(x_i) = (sum_k V_k phi_k W_ik + sum_w V_w phi_w W_iw) / (sum_j V_j W_ij + sum_w V_w W_iw),
-//     phi_l,i = 1 - phi_s(x_i)   (k soil, j water, w tank walls; the denominator, the kernel sum of the
-//     mixture volumes that water and walls tile, makes the interior exact for any kernel)
-// with V_k = m_k/rho_k and phi_k the soil particle's packing rho_k / rho~_s (fluid.volume_fraction =
-// kinematic, the default: the grains' real volume, so both phases conserve volume and dilatancy acts through
-// the flow rule) or its dilatancy state of Eq. (8) (dilatancy_state, the authors' code), and the tank-wall
-// particles carrying the mixture's solid fraction next to them, sum_k V_k phi_k W_wk / S_w with S_w the
-// kernel sum of the initial water lattice (so the floor does not truncate the sum, and continuous as soil
-// comes and goes; mixture_fraction.hpp). It falls smoothly to 0 over one support at the column's surface, the
-// same field for the initial water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and for the whole run, so the
-// initial state is exactly hydrostatic. The pore water's intrinsic density is rho~_i = rho_i / phi_l,i and
-// the Tait equation acts on it: compaction of a loose column raises rho~ and the pore pressure, dilation of a
-// dense one lowers them (the paper's "pore-pressure feedback"), and Darcy flow relaxes them.
+// fraction seen by water particle i is the soil's solid fraction interpolated at x_i and normalised by the
+// soil's coverage of that point (mixture_fraction.hpp),
+//     phi_s(x_i) = (sum_k V_k phi_k W_ik + V_w sum_w phi_w W_iw) / max(sum_k V_k W_ik + V_w sum_w chi_w W_iw,
+//                  0.8 S0),   phi_l,i = 1 - phi_s(x_i)
+// (k soil, w tank walls, S0 the full lattice's kernel sum): inside the column the Shepard average of the
+// grains' phi_k, blind to where the water particle sits among the soil particles; at the column's surface it
+// falls with the soil's coverage to 0 over one support. V_k = m_k/rho_k and phi_k the soil particle's packing
+// rho_k / rho~_s (fluid.volume_fraction = kinematic, the default: the grains' real volume, so both phases
+// conserve volume and dilatancy acts through the flow rule) or its dilatancy state of Eq. (8)
+// (dilatancy_state, the authors' code); the tank-wall particles carry the soil's coverage chi_w of the
+// mixture next to them and its packing there (so the floor does not truncate the sums, and continuous as soil
+// comes and goes). The same field gives the initial water masses (m_i = phi_l,i rho~_H(y_i) dx^2) and acts
+// for the whole run, so the initial state is exactly hydrostatic. The pore water's intrinsic density is
+// rho~_i = rho_i / phi_l,i and the Tait equation acts on it: compaction of a loose column raises rho~ and the
+// pore pressure, dilation of a dense one lowers them (the paper's "pore-pressure feedback"), and Darcy flow
+// relaxes them.
 //
 // Water (acts on: water; from: water, tank walls):
 //   continuity  drho_i/dt = rho_i sum_j V_j (v_i - v_j).grad W_ij                (V_j = m_j / rho_j)
@@ -121,6 +123,7 @@ public:
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         wall_mixture_volumes(water_);
+        full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, case_.dx));
         mixture_fractions();
         for (std::size_t i = 0; i < water_.size(); ++i) {
             water_.rho[i] *= phi_l_[i]; // hydrostatic intrinsic density x phi_l
@@ -293,6 +296,7 @@ public:
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         wall_mixture_volumes(scratch); // the initial water lattice, as initialise() had it
+        full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, case_.dx));
         const auto phi = ck.fields.find("water_phi_filter");
         const auto clock = ck.fields.find("two_fluid_clock");
         if (phi == ck.fields.end() || clock == ck.fields.end() || clock->second.size() != 4)
@@ -351,8 +355,8 @@ private:
         CellList<Dim, Real> cells;
         cells.build(grid_, lattice);
         const std::vector<Real> volume(lattice.size(), volume0_);
-        const FractionSource<Real> src{lattice.x[0].data(), lattice.x[1].data(), volume.data(),
-                                       lattice.size(), &cells};
+        const FractionSource<Real> src{
+            lattice.x[0].data(), lattice.x[1].data(), volume.data(), nullptr, lattice.size(), &cells};
         const auto kernel_at = kernel_.evaluator();
         wall_mixture_.resize(wall_.size());
         for (std::size_t w = 0; w < wall_.size(); ++w)
@@ -365,10 +369,10 @@ private:
         return kinematic_fraction_ ? soil_.soil().rho[k] / grain_density_ : state[k];
     }
 
-    /// phi_s at the tank walls (the mixture's next to them, mixture_fraction.hpp), then phi_l of every water
-    /// particle (mixture_fraction.hpp), filtered in time. One parallel region; the water loop is scheduled
-    /// dynamically because only the water near the soil has work (every particle's result is its own, so the
-    /// schedule does not change it).
+    /// phi_w and chi_w at the tank walls (the soil's next to them, mixture_fraction.hpp), then phi_l of every
+    /// water particle (mixture_fraction.hpp), filtered in time. One parallel region; the water loop is
+    /// scheduled dynamically because only the water near the soil has work (every particle's result is its
+    /// own, so the schedule does not change it).
     void mixture_fractions() {
         const Set& s = soil_.soil();
         const auto& phi = soil_.state().solid_fraction;
@@ -377,8 +381,8 @@ private:
         soil_volume_.resize(ns);
         soil_solid_volume_.resize(ns);
         wall_phi_.resize(nw);
+        wall_cover_.resize(nw);
         phi_l_.resize(n);
-        volume_.resize(n);
         const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
         // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
         // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
@@ -394,31 +398,29 @@ private:
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
                 : Real(0);
         phi_time_ = time_;
-        const FractionSource<Real> soil_phi{s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(), ns,
-                                            &soil_cells};
-        const FractionSource<Real> water_v{water_.x[0].data(), water_.x[1].data(), volume_.data(), n,
-                                           &water_cells_};
-        const FractionSource<Real> walls{wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(), nw,
-                                         &wall_cells_};
+        const FractionSource<Real> soil_src{
+            s.x[0].data(), s.x[1].data(), soil_solid_volume_.data(), soil_volume_.data(), ns, &soil_cells};
+        const FractionSource<Real> walls{
+            wall_.x[0].data(), wall_.x[1].data(), wall_phi_.data(), wall_cover_.data(), nw, &wall_cells_};
         const auto kernel_at = kernel_.evaluator();
 #pragma omp parallel if (n > kSoilParallelThreshold)
         {
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(static)
             for (std::size_t k = 0; k < ns; ++k) {
                 soil_volume_[k] = s.m[k] / s.rho[k];
                 soil_solid_volume_[k] = soil_volume_[k] * solid_fraction_of(k, phi); // V_k phi_k
             }
 #pragma omp for schedule(static)
-            for (std::size_t j = 0; j < n; ++j) // as intrinsic_density() then gives them
-                volume_[j] = water_.m[j] / water_.rho[j];
-#pragma omp for schedule(static)
-            for (std::size_t w = 0; w < nw; ++w)
-                wall_phi_[w] =
-                    wall_solid_fraction(kernel_at, wall_.x[0][w], wall_.x[1][w], soil_phi, wall_mixture_[w]);
+            for (std::size_t w = 0; w < nw; ++w) {
+                const auto f =
+                    wall_solid_fraction(kernel_at, wall_.x[0][w], wall_.x[1][w], soil_src, wall_mixture_[w]);
+                wall_phi_[w] = f.solid;
+                wall_cover_[w] = f.coverage;
+            }
 #pragma omp for schedule(dynamic, 128)
             for (std::size_t i = 0; i < n; ++i) {
-                const Real phi_l = fluid_fraction_at(kernel_at, water_.x[0][i], water_.x[1][i], soil_phi,
-                                                     water_v, walls, volume0_, floor);
+                const Real phi_l = fluid_fraction_at(kernel_at, water_.x[0][i], water_.x[1][i], soil_src,
+                                                     walls, volume0_, full_sum_, floor);
                 Real& state = phi_by_id_[static_cast<std::size_t>(water_.id[i])];
                 if (first) state = phi_l;
                 state = phi_l + (state - phi_l) * keep;
@@ -568,11 +570,12 @@ private:
     bool no_slip_;
     bool kinematic_fraction_;
     Real volume0_ = 0;
+    Real full_sum_ = 1; ///< S0: the full lattice's kernel sum (mixture_fraction.hpp)
     TimeStepCriteria<Real> criteria_;
     CellGrid<Dim, Real> grid_;
     Set water_, wall_;
     CellList<Dim, Real> water_cells_, wall_cells_;
-    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, soil_solid_volume_, wall_phi_;
+    std::vector<Real> phi_l_, rho_t_, volume_, soil_volume_, soil_solid_volume_, wall_phi_, wall_cover_;
     std::vector<Real> P_, inv_, mt_, diffusion_, wall_volume_;
     std::vector<Real> wall_mixture_;  ///< S_w: the initial water lattice's kernel sum at each wall particle
     WallState<Dim, Real> wall_state_; ///< ghost velocities and V_w of the water's walls
