@@ -24,7 +24,7 @@
 // start) moves away from it, so phi_s fell as the square of a water particle's offset from the soil,
 // 0.47 phi_s (delta / h)^2 for the cubic spline at h = 1.2 dx; with a uniform offset of the lattices the
 // lattice sums' ripple, ~1e-3 at a quarter of dx, remained. With stiff water phi_l becomes pressure at
-// rho~ c0^2 / phi_l: 0.1 dx of offset lowered the pressure of a water particle by ~4 kPa at c0 = 133 m/s, a
+// rho~ c0^2 / phi_l: 0.1 dx of offset lowered the pressure of a water particle by ~80 kPa at c0 = 133 m/s, a
 // potential that pushed pore water away from its soil; the water particle in the column's corner at the
 // floor ran into the corner and the noise spread from there (docs/validation.md "Session 12"). Acts on:
 // water particles (phi_l) and tank walls (phi_w, chi_w); from: soil and walls. Per particle, so the callers'
@@ -34,7 +34,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 namespace granval::sph {
 
