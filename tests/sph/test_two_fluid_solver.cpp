@@ -34,6 +34,15 @@ std::string error_of(const std::vector<std::string>& sets) {
 }
 
 using Solver = TwoFluidSolver<2, double, CubicSpline<2, double>>;
+
+/// phi_l of every water particle, indexed by id (0..n-1): comparable across cell-list reorderings.
+std::vector<double> fluid_fraction_by_id(const Solver& solver) {
+    const auto& w = solver.water();
+    std::vector<double> phi(w.size());
+    for (std::size_t i = 0; i < w.size(); ++i)
+        phi[static_cast<std::size_t>(w.id[i])] = solver.fluid_fraction()[i];
+    return phi;
+}
 } // namespace
 
 TEST(LinearFit, ReproducesALinearFieldExactly) {
@@ -133,13 +142,7 @@ TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {
     ASSERT_LT(s.x[0][top], 0.003);
     const long id = s.id[top];
     const double dx = 0.004, step = dx / 20.0, support = 2.0 * 1.2 * dx;
-    auto by_id = [&solver] { // phi_l of every water particle, indexed by id (0..n-1)
-        const auto& w = solver.water();
-        std::vector<double> phi(w.size());
-        for (std::size_t i = 0; i < w.size(); ++i)
-            phi[static_cast<std::size_t>(w.id[i])] = solver.fluid_fraction()[i];
-        return phi;
-    };
+    auto by_id = [&solver] { return fluid_fraction_by_id(solver); };
     std::vector<double> before = by_id();
     double worst = 0.0;
     for (double moved = 0.0; moved < 2.5 * support; moved += step) {
@@ -161,19 +164,13 @@ TEST(TwoFluidSolver, WaterFractionIgnoresWhereTheWaterSitsAmongTheGrains) {
     // water among the grains does not change it: one water particle moved by 0.3 dx off its soil partner,
     // then the whole water lattice moved by a quarter of dx. Normalised by the water's kernel sum (until
     // session 12), phi_s fell by 0.47 phi_s (0.3 / 1.2)^2 = 0.018 for the one particle (its own W(0) stays in
-    // the sum, its soil partner leaves) and by the lattice sums' ripple (~7e-4) for the shifted lattice: with
-    // stiff water, kPa of pressure from a fraction of dx of seepage.
+    // the sum, its soil partner leaves); with the shifted lattice it changed by up to 0.044 here. With stiff
+    // water that is kPa of pressure from a fraction of dx of seepage.
     Solver solver(submerged_case());
     solver.initialise();
     auto& w = solver.water();
     const double dx = 0.004;
-    auto by_id = [&solver] {
-        const auto& water = solver.water();
-        std::vector<double> phi(water.size());
-        for (std::size_t i = 0; i < water.size(); ++i)
-            phi[static_cast<std::size_t>(water.id[i])] = solver.fluid_fraction()[i];
-        return phi;
-    };
+    auto by_id = [&solver] { return fluid_fraction_by_id(solver); };
     auto interior = [&w](std::size_t i) { // two supports inside the column, above the floor
         return w.x[0][i] > 0.01 && w.x[0][i] < 0.022 && w.x[1][i] > 0.01 && w.x[1][i] < 0.03;
     };

@@ -104,6 +104,7 @@ public:
         wcsph_.wall_repulsion =
             WallRepulsion<Real>::monaghan(c.wall_repulsion, c.gravity, c.water_surface, c.dx);
         volume0_ = static_cast<Real>(c.dx * c.dx);
+        full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, c.dx));
         wall_state_.volume = volume0_;
         grid_ = tank_grid<Dim, Real>(c, kernel_.support());
     }
@@ -123,7 +124,6 @@ public:
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         wall_mixture_volumes(water_);
-        full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, case_.dx));
         mixture_fractions();
         for (std::size_t i = 0; i < water_.size(); ++i) {
             water_.rho[i] *= phi_l_[i]; // hydrostatic intrinsic density x phi_l
@@ -296,7 +296,6 @@ public:
         wall_cells_.build(grid_, wall_);
         water_cells_.build(grid_, water_);
         wall_mixture_volumes(scratch); // the initial water lattice, as initialise() had it
-        full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, case_.dx));
         const auto phi = ck.fields.find("water_phi_filter");
         const auto clock = ck.fields.find("two_fluid_clock");
         if (phi == ck.fields.end() || clock == ck.fields.end() || clock->second.size() != 4)
