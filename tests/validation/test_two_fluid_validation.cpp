@@ -51,13 +51,32 @@ CaseRun run_case(const std::string& name, const std::string& file, double end, c
     return run;
 }
 
-/// Runout (x_front - L0) / L0 at the output nearest time t (s).
-double runout_at(const CaseRun& r, double t) {
+/// Diagnostics column `key` at the output nearest time t (s).
+double diag_at(const CaseRun& r, const std::string& key, double t) {
     const auto& ts = r.diag.at("t");
     std::size_t best = 0;
     for (std::size_t k = 0; k < ts.size(); ++k)
         if (std::abs(ts[k] - t) < std::abs(ts[best] - t)) best = k;
-    return (r.diag.at("front_x")[best] - 0.06) / 0.06;
+    return r.diag.at(key)[best];
+}
+
+/// Runout (x_front - L0) / L0 at the output nearest time t (s).
+double runout_at(const CaseRun& r, double t) {
+    return (diag_at(r, "front_x", t) - 0.06) / 0.06;
+}
+
+/// Compaction of the grains from the release to time t (the median packing's rise) per unit of k times the
+/// column's mean excess pore pressure over that time (1 / (m/s Pa)): Darcy-limited consolidation makes it a
+/// constant of the geometry (docs/validation.md, "Session 13").
+double compaction_per_drainage(const CaseRun& r, double k, double t) {
+    const auto& ts = r.diag.at("t");
+    const auto& pe = r.diag.at("excess_pore_pressure_mean");
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < ts.size(); ++i)
+        if (ts[i] > 0 && ts[i] <= t + 1e-9) sum += pe[i], ++n;
+    const double compaction = diag_at(r, "soil_packing_median", t) - diag_at(r, "soil_packing_median", 0.0);
+    return compaction / (k * (sum / n) * t);
 }
 } // namespace
 
@@ -92,6 +111,19 @@ TEST(TwoFluidValidation, LooseAndDenseInWater) {
     const CaseRun low_k =
         run_case("water_loose_k_low", "water_loose", 3.0, "--set fluid.hydraulic_conductivity=1e-4");
     EXPECT_LT(low_k.runout, loose.runout);
+    // The loose grains compact (their packing rises towards phi_eq = 0.58: phi_l falls towards 0.42) and the
+    // dense ones dilate, as fast as Darcy lets the pore water out or in: over the first second the compaction
+    // per unit of k times the mean excess pore pressure at k = 1e-4 m/s is that at 5e-4 m/s to +-50 % (the
+    // paper's "quickly reaches 0.42" cannot hold in a mixture that conserves the water's volume,
+    // docs/validation.md "Session 13").
+    EXPECT_GT(diag_at(loose, "soil_packing_median", 3.0), 0.55 + 0.004);
+    EXPECT_LT(diag_at(dense, "soil_packing_median", 3.0), 0.60 - 0.004);
+    const double c_loose = compaction_per_drainage(loose, 5e-4, 1.0);
+    const double c_low_k = compaction_per_drainage(low_k, 1e-4, 1.0);
+    std::cout << "compaction per (k p_excess) over 1 s: " << c_loose << " (k = 5e-4), " << c_low_k
+              << " (k = 1e-4) 1/(m/s Pa)\n";
+    EXPECT_GT(c_loose, 0.0);
+    EXPECT_NEAR(c_low_k / c_loose, 1.0, 0.5);
 }
 
 TEST(TwoFluidValidation, GlycerineSolution) {
