@@ -19,51 +19,24 @@ ParticleSet<2, double> random_set(std::size_t n, unsigned seed, double size) {
 }
 } // namespace
 
-namespace {
-// Every pair within `support` of a brute-force search, and no other, is among the candidate ranges of a grid
-// whose rows are support / reach high and whose columns are support / column_reach wide.
-void expect_brute_force_pairs(int reach, int column_reach) {
+TEST(CellList, FindsExactlyThePairsOfABruteForceSearch) {
     const double support = 0.07;
     ParticleSet<2, double> a = random_set(1500, 1, 1.0);
     ParticleSet<2, double> b = random_set(700, 2, 1.0);
-    const CellGrid<2, double> grid(Vec<2, double>{{0.0, 0.0}}, Vec<2, double>{{1.0, 1.0}}, support, reach,
-                                   column_reach);
+    const CellGrid<2, double> grid(Vec<2, double>{{0.0, 0.0}}, Vec<2, double>{{1.0, 1.0}}, support);
     CellList<2, double> cells_b;
     cells_b.build(grid, b);
-    std::size_t candidates = 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
         std::set<std::int64_t> found, expected;
         const Vec<2, double> p = a.position(i);
         cells_b.for_each_range(p, [&](std::size_t s, std::size_t e) {
-            candidates += e - s;
             for (std::size_t j = s; j < e; ++j)
                 if (norm2(p - b.position(j)) < support * support) found.insert(b.id[j]);
         });
         for (std::size_t j = 0; j < b.size(); ++j)
             if (norm2(p - b.position(j)) < support * support) expected.insert(b.id[j]);
-        ASSERT_EQ(found, expected) << "particle " << i << ", reach " << reach << ", column reach "
-                                   << column_reach;
+        ASSERT_EQ(found, expected) << "particle " << i;
     }
-    // The ranges cover (2 + 1/reach) x (2 + 1/column_reach) supports^2 about each particle (less at the
-    // edges).
-    const double area = (2.0 + 1.0 / reach) * (2.0 + 1.0 / column_reach) * support * support;
-    EXPECT_LT(static_cast<double>(candidates) / static_cast<double>(a.size()), 1.05 * area * 700.0)
-        << "reach " << reach << ", column reach " << column_reach;
-}
-} // namespace
-
-TEST(CellList, FindsExactlyThePairsOfABruteForceSearch) {
-    expect_brute_force_pairs(1, 1);
-}
-
-TEST(CellList, NarrowColumnsFindTheSamePairsAmongFewerCandidates) {
-    expect_brute_force_pairs(1, 4);
-    expect_brute_force_pairs(2, 3);
-}
-
-TEST(CellList, ReachBelowOneIsAnError) {
-    EXPECT_THROW((CellGrid<2, double>(Vec<2, double>{{0.0, 0.0}}, Vec<2, double>{{1.0, 1.0}}, 0.1, 1, 0)),
-                 granval::Error);
 }
 
 TEST(CellList, ReorderingKeepsEveryFieldWithItsParticle) {

@@ -1,19 +1,15 @@
 #pragma once
 // Cell-linked neighbour search, built once per step and shared by every pair loop of that step.
-// A uniform grid covers the domain with cells one support / reach high and one support / column_reach wide;
-// each particle set is counting-sorted by cell (row-major cell index), so the particles of a cell are
-// contiguous and, in 2D, the 2 column_reach + 1 cells of a neighbouring row form ONE contiguous index range.
-// A pair loop visits 2 reach + 1 ranges per particle, streaming memory, and vectorises over each range. reach
-// = 1 (rows one support high) is the default: rows of half a support hold one or two lattice rows at h = 1.2
-// dx and make five short ranges instead of three (docs/benchmarks.md). Narrow columns trim each range in x:
-// it spans (2 + 1/column_reach) supports instead of 3, so with column_reach = 4 a particle examines 6.75
-// support^2 of candidates instead of 9 in the same three ranges (docs/benchmarks.md, session 13). Cost O(N +
-// cells) per build.
+// A uniform grid of cells of edge support / reach covers the domain; each particle set is counting-sorted by
+// cell (row-major cell index), so the particles of a cell are contiguous and, in 2D, the 2 reach + 1 cells
+// of a neighbouring row form ONE contiguous index range. A pair loop visits 2 reach + 1 ranges per particle,
+// streaming memory, and vectorises over each range. reach = 1 (cells of one support) is the default: it
+// examines 9 support^2 of candidates against 6.25 support^2 for reach = 2, but in 3 ranges instead of 5,
+// and the vectorised loops run 1.5x faster on the longer ranges (docs/benchmarks.md). Cost O(N) per build.
 #include "granval/core/error.hpp"
 #include "granval/sph/particles.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -26,31 +22,20 @@ template <int Dim, class Real>
 class CellGrid {
 public:
     CellGrid() = default;
-    /// Covers [lo, hi] with cells >= support / reach high and >= support / column_reach wide; neighbours
-    /// within `support` are found.
-    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1,
-             int column_reach = 1)
-        : lo_(lo), reach_(reach), column_reach_(column_reach) {
+    /// Covers [lo, hi] with cells of edge >= support / reach; neighbours within `support` are found.
+    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1) : lo_(lo), reach_(reach) {
+        const Real cell_size = support / static_cast<Real>(reach);
         static_assert(Dim == 2, "the neighbour grid is implemented for 2D; 3D adds one loop level");
-        if (reach < 1 || column_reach < 1)
-            throw Error("cell grid: reach " + std::to_string(reach) + " and column reach " +
-                        std::to_string(column_reach) + " must be >= 1");
-        const std::array<Real, Dim> cell_size{support / static_cast<Real>(column_reach),
-                                              support / static_cast<Real>(reach)};
         cells_ = 1;
         for (int d = 0; d < Dim; ++d) {
-            n_[d] = std::max<std::int64_t>(
-                1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size[d])) + 1);
-            inv_[d] = Real(1) / cell_size[d];
+            n_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size)) + 1);
+            inv_[d] = Real(1) / cell_size;
             cells_ *= n_[d];
         }
         hi_ = hi;
     }
     [[nodiscard]] std::int64_t cells() const { return cells_; }
-    /// Cell rows either side of a particle's row that hold its neighbours.
     [[nodiscard]] int reach() const { return reach_; }
-    /// Cell columns either side of a particle's column that hold its neighbours.
-    [[nodiscard]] int column_reach() const { return column_reach_; }
     [[nodiscard]] std::int64_t extent(int d) const { return n_[d]; }
     [[nodiscard]] const Vec<Dim, Real>& lo() const { return lo_; }
     [[nodiscard]] const Vec<Dim, Real>& hi() const { return hi_; }
@@ -71,7 +56,6 @@ private:
     std::array<Real, Dim> inv_{};
     std::int64_t cells_ = 0;
     int reach_ = 1;
-    int column_reach_ = 1;
 };
 
 /// Cell offsets of one particle set on a grid: particles of cell c are [start[c], start[c+1]).
@@ -110,10 +94,8 @@ public:
     template <class F>
     void for_each_range(const Vec<Dim, Real>& p, F&& f) const {
         const std::int64_t cx = grid_->coord(0, p[0]), cy = grid_->coord(1, p[1]);
-        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach(),
-                           rc = grid_->column_reach();
-        const std::int64_t x0 = std::max<std::int64_t>(cx - rc, 0),
-                           x1 = std::min<std::int64_t>(cx + rc, nx - 1);
+        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
+        const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0), x1 = std::min<std::int64_t>(cx + r, nx - 1);
         for (std::int64_t y = std::max<std::int64_t>(cy - r, 0); y <= std::min<std::int64_t>(cy + r, ny - 1); ++y) {
             const auto b = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x0)]);
             const auto e = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x1 + 1)]);

@@ -12,22 +12,16 @@
 
 namespace granval::sph {
 
-/// Cell columns either side of a particle's own that hold its neighbours on the tank grid: cells a quarter
-/// of a support wide (neighbours.hpp; docs/benchmarks.md, session 13).
-inline constexpr int kTankColumnReach = 4;
-
 /// The cell grid every solver of a tank case uses: the tank, its wall layers and one support around them,
-/// and room above the walls (as high again, at least 0.1 m) for splashes; cells one support high and
-/// kTankColumnReach to a support wide.
+/// and room above the walls (as high again, at least 0.1 m) for splashes; cells of one support.
 template <int Dim, class Real>
 [[nodiscard]] CellGrid<Dim, Real> tank_grid(const CaseSpec& c, Real support) {
     static_assert(Dim == 2);
     const double margin = c.wall_layers * c.dx + 2.0 * static_cast<double>(support);
-    return CellGrid<Dim, Real>(
-        Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
-        Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
-                        static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
-        support, 1, kTankColumnReach);
+    return CellGrid<Dim, Real>(Vec<Dim, Real>{{static_cast<Real>(-margin), static_cast<Real>(-margin)}},
+                               Vec<Dim, Real>{{static_cast<Real>(c.tank_length + margin),
+                                               static_cast<Real>(c.tank_height + std::max(c.tank_height, 0.1) + margin)}},
+                               support);
 }
 
 template <int Dim, class Real>
