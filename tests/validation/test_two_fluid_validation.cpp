@@ -27,6 +27,17 @@ double json_number(const std::string& js, const std::string& key) {
     return rest.rfind("null", 0) == 0 ? std::nan("") : std::stod(rest);
 }
 
+/// Mean of the column's mean excess pore pressure (Pa) over the outputs in (0, t_end] s; NaN if none.
+double mean_excess(const std::map<std::string, std::vector<double>>& diag, double t_end) {
+    const auto& t = diag.at("t");
+    const auto& pe = diag.at("excess_pore_pressure_mean");
+    double sum = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+        if (t[k] > 0 && t[k] <= t_end + 1e-9) sum += pe[k], ++n;
+    return n > 0 ? sum / n : std::nan("");
+}
+
 CaseRun run_case(const std::string& name, const std::string& file, double end, const std::string& sets = "") {
     const fs::path out = fresh_dir("v2f_" + name);
     const Result r = run("simulate " + source("data/cases/" + file + ".toml") + " --out " + out.string() +
@@ -39,13 +50,7 @@ CaseRun run_case(const std::string& name, const std::string& file, double end, c
     const std::string js = read_text(out / "run.json");
     run.duration = json_number(js, "collapse_duration");
     run.runout = json_number(js, "runout");
-    const auto& t = run.diag["t"];
-    const auto& pe = run.diag["excess_pore_pressure_mean"];
-    double sum = 0;
-    int n = 0;
-    for (std::size_t k = 0; k < t.size(); ++k)
-        if (t[k] > 0 && t[k] <= 0.3 + 1e-9) sum += pe[k], ++n;
-    run.early_excess = n > 0 ? sum / n : std::nan("");
+    run.early_excess = mean_excess(run.diag, 0.3);
     std::cout << name << ": duration " << run.duration << " s, runout " << run.runout << ", excess 0-0.3 s "
               << run.early_excess << " Pa\n";
     return run;
@@ -69,14 +74,8 @@ double runout_at(const CaseRun& r, double t) {
 /// column's mean excess pore pressure over that time (1 / (m/s Pa)): Darcy-limited consolidation makes it a
 /// constant of the geometry (docs/validation.md, "Session 13").
 double compaction_per_drainage(const CaseRun& r, double k, double t) {
-    const auto& ts = r.diag.at("t");
-    const auto& pe = r.diag.at("excess_pore_pressure_mean");
-    double sum = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < ts.size(); ++i)
-        if (ts[i] > 0 && ts[i] <= t + 1e-9) sum += pe[i], ++n;
     const double compaction = diag_at(r, "soil_packing_median", t) - diag_at(r, "soil_packing_median", 0.0);
-    return compaction / (k * (sum / n) * t);
+    return compaction / (k * mean_excess(r.diag, t) * t);
 }
 } // namespace
 
