@@ -75,3 +75,33 @@ TEST(CellList, ParticleOutsideTheDomainIsANamedError) {
     s.x[1][3] = std::nan("");
     EXPECT_THROW(cells.build(grid, s), granval::Error);
 }
+
+TEST(CellList, PairOnceVisitsEveryPairWithinTheSupportExactlyOnce) {
+    const double support = 0.07;
+    for (const int reach : {1, 2}) {
+        ParticleSet<2, double> a = random_set(1500, 3, 1.0);
+        const CellGrid<2, double> grid(Vec<2, double>{{0.0, 0.0}}, Vec<2, double>{{1.0, 1.0}}, support,
+                                       reach);
+        CellList<2, double> cells;
+        cells.build(grid, a);
+        std::set<std::pair<std::int64_t, std::int64_t>> found, expected;
+        std::size_t visits = 0;
+        cells.for_each_pair_once(a.x[0].data(), [&](std::size_t i, auto&& partners) {
+            partners([&](std::size_t b, std::size_t e) {
+                for (std::size_t j = b; j < e; ++j) {
+                    ASSERT_NE(i, j);
+                    if (norm2(a.position(i) - a.position(j)) >= support * support) continue;
+                    ++visits;
+                    found.insert(std::minmax(a.id[i], a.id[j]));
+                }
+            });
+        });
+        for (std::size_t i = 0; i < a.size(); ++i)
+            for (std::size_t j = i + 1; j < a.size(); ++j)
+                if (norm2(a.position(i) - a.position(j)) < support * support)
+                    expected.insert(std::minmax(a.id[i], a.id[j]));
+        EXPECT_EQ(found, expected) << "reach " << reach;
+        EXPECT_EQ(visits, expected.size()) << "reach " << reach << ": a pair was visited twice";
+        EXPECT_GT(expected.size(), 5000U);
+    }
+}

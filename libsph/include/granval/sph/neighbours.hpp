@@ -103,12 +103,55 @@ public:
         }
     }
 
+    /// First particle of cell `cell` (row-major index, in [0, cells()]).
+    [[nodiscard]] std::size_t cell_begin(std::int64_t cell) const {
+        return static_cast<std::size_t>(start_[static_cast<std::size_t>(cell)]);
+    }
+
     /// The grid of the last build().
     [[nodiscard]] const CellGrid<Dim, Real>& grid() const { return *grid_; }
     /// First particle of cell row y (cells are row-major, y in [0, extent(1)]): the particles of rows
     /// [y0, y1) are [row_begin(y0), row_begin(y1)).
     [[nodiscard]] std::size_t row_begin(std::int64_t y) const {
         return static_cast<std::size_t>(start_[static_cast<std::size_t>(y * grid_->extent(0))]);
+    }
+
+    /// Visits every pair of the set within the support once, for pair loops that add each pair's term to
+    /// both particles (Newton's third law by construction, half the pair evaluations of a gathering loop).
+    /// Calls visit(i, partners) for every particle i; partners(f) calls f(b, e) for each of i's 1 + reach
+    /// contiguous ranges of partners j: the rest of its cell row, [i + 1, end of cell cx + reach), and cells
+    /// cx - reach .. cx + reach of each of the `reach` rows above. `x` is the set's x coordinates (as sorted
+    /// by build()).
+    ///
+    /// Called inside an `omp parallel` region it shares the rows among the threads: a row's pairs touch
+    /// only that row and the `reach` rows above, so rows reach + 1 apart share no particle and run
+    /// concurrently; the rows of one colour (y mod (reach + 1)) run, then the next colour's, a barrier
+    /// between them. visit may therefore add into particle j's entries of a shared array without atomics.
+    /// Each entry receives its terms in an order fixed by the particles alone, never by the thread count,
+    /// so results do not depend on it. Outside a parallel region it runs on the calling thread.
+    template <class Visit>
+    void for_each_pair_once(const Real* x, Visit&& visit) const {
+        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
+        for (std::int64_t colour = 0; colour <= r; ++colour) {
+#pragma omp for schedule(dynamic, 1)
+            for (std::int64_t y = colour; y < ny; y += r + 1) {
+                const std::size_t row_end = row_begin(y + 1);
+                const std::int64_t y1 = std::min<std::int64_t>(y + r, ny - 1);
+                for (std::size_t i = row_begin(y); i < row_end; ++i) {
+                    const std::int64_t cx = grid_->coord(0, x[i]);
+                    const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0);
+                    const std::int64_t x1 = std::min<std::int64_t>(cx + r, nx - 1);
+                    visit(i, [&](auto&& f) {
+                        const std::size_t own_end = cell_begin(y * nx + x1 + 1);
+                        if (i + 1 < own_end) f(i + 1, own_end);
+                        for (std::int64_t yy = y + 1; yy <= y1; ++yy) {
+                            const std::size_t b = cell_begin(yy * nx + x0), e = cell_begin(yy * nx + x1 + 1);
+                            if (b < e) f(b, e);
+                        }
+                    });
+                }
+            }
+        }
     }
 
 private:

@@ -13,6 +13,9 @@
 // Wall particles enter with their extrapolated pressure and density (wall_boundary.hpp), their real velocity
 // in the continuity equation and their ghost velocity in the viscous terms; no density diffusion from walls.
 // The two-fluid solver's pore water adds the walls' short-range repulsion (models/wall_repulsion.hpp).
+// Each fluid pair is evaluated once and its terms added to both particles (CellList::for_each_pair_once:
+// half the pair evaluations, rows of one colour in parallel, sums independent of the thread count); the
+// wall terms gather per fluid particle.
 #include "granval/sph/models/wall_repulsion.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/pair_blocks.hpp"
@@ -73,79 +76,126 @@ struct PairSource {
 };
 } // namespace detail
 
-/// The pair loop of compute_density_rate on arrays: sources {x, y, vx, vy, f0 = the density the diffusion
-/// smooths, f1 = the weight of the divergence term (m), f2 = volume} of the n fluid particles, {x, y, vx, vy,
-/// -, f1} of the nw walls; per particle i (nullptr = 1 and delta_term)
-///     drho_i = scale_i sum_j (f1_j v_ij . x_ij - delta_i f2_j (f0_j - f0_i - rho^H_ji)) F_ij.
-/// The two-fluid solver runs it with f0 = rho~, f1 = f2 = V, scale = rho and delta = phi_l delta_term / rho.
-template <int Dim, class Real, class Kernel>
-void density_rate(const Kernel& kernel, const TaitEquationOfState<Real>& eos, const Vec<Dim, Real>& gravity,
-                  const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
-                  const detail::PairSource<Real>& wsrc, std::size_t nw, const CellList<Dim, Real>& wall_cells,
-                  const Real* scale, const Real* delta, Real delta_term, Real* drho_out) {
+namespace detail {
+/// density_rate with delta given per particle (PerParticleDelta) or uniform (delta_term).
+template <class PerParticleDelta, int Dim, class Real, class Kernel>
+void density_rate_pairs(PerParticleDelta, const Kernel& kernel, const TaitEquationOfState<Real>& eos,
+                        const Vec<Dim, Real>& gravity, const PairSource<Real>& fsrc, std::size_t n,
+                        const CellList<Dim, Real>& fluid_cells, const PairSource<Real>& wsrc, std::size_t nw,
+                        const CellList<Dim, Real>& wall_cells, const Real* scale, const Real* delta,
+                        Real delta_term, Real* drho_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
-    constexpr std::size_t W = detail::kPairLanes<Real>;
+    constexpr std::size_t W = kPairLanes<Real>;
     const Real c0 = eos.sound_speed;
     const Real hydro = eos.reference_density / (c0 * c0);
     const Real gx = gravity[0], gy = gravity[1];
     const auto kernel_at = kernel.evaluator(); // by value: no divisions, hoisted
 
-#pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
-    for (std::size_t i = 0; i < n; ++i) {
-        const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i], rhoi = fsrc.f0[i];
-        const Real delta_i = delta ? delta[i] : delta_term;
-        alignas(64) Real acc[W] = {};
-        const Vec<Dim, Real> pos{{xi, yi}};
-        // sum_j (m_j v_ij . x_ij - delta_term V_j (rho_j - rho_i - rho^H_ji)) F_ij
-        auto fluid_block = [&](auto lanes, std::size_t start, int first, int last,
-                               const detail::PairSource<Real> src, Real* sum) {
-            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
-                              *const svy = src.vy + start;
-            const Real *const srho = src.f0 + start, *const sm = src.f1 + start, *const svol = src.f2 + start;
+    // One block of candidates: lanes l are the partners start + l. i's terms add into its lane array `sum`;
+    // with `scatter` (fluid partners), j's terms add into `out`, unmasked in a `full` block and masked
+    // otherwise (lanes outside [first, last) may be another thread's particles).
+    auto block = [&](auto scatter, auto full, auto lanes, std::size_t start, int first, int last, Real xi,
+                     Real yi, Real vxi, Real vyi, Real rhoi, Real mi, Real voli, Real delta_i,
+                     const PairSource<Real> src, const Real* sdelta, Real* out, Real* sum) {
+        const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                          *const svy = src.vy + start, *const sm = src.f1 + start;
+        constexpr bool fluid = decltype(scatter)::value;
+        const Real *const srho = fluid ? src.f0 + start : nullptr, *const svol =
+                                                                       fluid ? src.f2 + start : nullptr;
+        const Real* const sdel = fluid && PerParticleDelta::value ? sdelta + start : nullptr;
+        Real* const oj = fluid ? out + start : nullptr;
+        alignas(64) Real tj[decltype(lanes)::value]; // j's terms of a partial block, added after the lanes
+        // check-vectorised: the one-lane blocks of sets smaller than a block (for_each_block) stay scalar
 #pragma omp simd
-            for (int l = 0; l < decltype(lanes)::value; ++l) {
-                const Real dx = xi - sx[l], dy = yi - sy[l];
-                const Real F = kernel_at.F(std::sqrt(dx * dx + dy * dy));
-                const Real vr = (vxi - svx[l]) * dx + (vyi - svy[l]) * dy;
+        for (int l = 0; l < decltype(lanes)::value; ++l) {
+            const Real dx = xi - sx[l], dy = yi - sy[l];
+            const Real F = kernel_at.F(std::sqrt(dx * dx + dy * dy));
+            const Real vr = (vxi - svx[l]) * dx + (vyi - svy[l]) * dy;
+            const bool in = decltype(full)::value || (l >= first && l < last);
+            if constexpr (fluid) {
                 const Real rho_h = -hydro * (gx * dx + gy * dy); // rho^H_ji = rho0 g.(x_j - x_i) / c0^2
-                const Real term = (sm[l] * vr - delta_i * svol[l] * (srho[l] - rhoi - rho_h)) * F;
-                sum[l] += l >= first && l < last ? term : Real(0);
+                const Real D = srho[l] - rhoi - rho_h;
+                const Real delta_j = PerParticleDelta::value ? sdel[l] : delta_term;
+                sum[l] += in ? (sm[l] * vr - delta_i * svol[l] * D) * F : Real(0);
+                const Real term_j = (mi * vr + delta_j * voli * D) * F;
+                if constexpr (decltype(full)::value)
+                    oj[l] += term_j;
+                else
+                    tj[l] = term_j;
+            } else { // walls: m_j v_ij . x_ij F_ij, no density diffusion
+                sum[l] += in ? sm[l] * vr * F : Real(0);
             }
-        };
-        // walls: sum_j m_j v_ij . x_ij F_ij (no density diffusion from walls)
-        auto wall_block = [&](auto lanes, std::size_t start, int first, int last,
-                              const detail::PairSource<Real> src, Real* sum) {
-            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
-                              *const svy = src.vy + start;
-            const Real* const sm = src.f1 + start;
-#pragma omp simd
-            for (int l = 0; l < decltype(lanes)::value; ++l) {
-                const Real dx = xi - sx[l], dy = yi - sy[l];
-                const Real term = sm[l] * ((vxi - svx[l]) * dx + (vyi - svy[l]) * dy) *
-                                  kernel_at.F(std::sqrt(dx * dx + dy * dy));
-                sum[l] += l >= first && l < last ? term : Real(0);
-            }
-        };
-        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                fluid_block(lanes, start, first, last, fsrc, acc);
+        }
+        // A partial block's active lanes one by one: AVX2's masked store is microcoded on some CPUs (Zen 3:
+        // slower than the scalar adds).
+        if constexpr (fluid && !decltype(full)::value)
+            for (int l = first; l < last; ++l)
+                oj[l] += tj[l];
+    };
+
+#pragma omp parallel if (n > kParallelPairThreshold)
+    {
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+            drho_out[i] = 0;
+        fluid_cells.for_each_pair_once(fsrc.x, [&](std::size_t i, auto&& partners) {
+            const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i], rhoi = fsrc.f0[i];
+            const Real mi = fsrc.f1[i], voli = fsrc.f2[i];
+            const Real delta_i = PerParticleDelta::value ? delta[i] : delta_term;
+            alignas(64) Real acc[W] = {};
+            partners([&](std::size_t b, std::size_t e) {
+                for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                    if (first == 0 && last == static_cast<int>(W))
+                        block(std::true_type{}, std::true_type{}, lanes, start, first, last, xi, yi, vxi, vyi,
+                              rhoi, mi, voli, delta_i, fsrc, delta, drho_out, acc);
+                    else
+                        block(std::true_type{}, std::false_type{}, lanes, start, first, last, xi, yi, vxi,
+                              vyi, rhoi, mi, voli, delta_i, fsrc, delta, drho_out, acc);
+                });
             });
-        });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
-                wall_block(lanes, start, first, last, wsrc, acc);
+            const Vec<Dim, Real> pos{{xi, yi}};
+            wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
+                    block(std::false_type{}, std::false_type{}, lanes, start, first, last, xi, yi, vxi, vyi,
+                          rhoi, mi, voli, delta_i, wsrc, nullptr, nullptr, acc);
+                });
             });
+            Real drho = 0;
+            for (std::size_t l = 0; l < W; ++l)
+                drho += acc[l];
+            drho_out[i] += drho;
         });
-        Real drho = 0;
-        for (std::size_t l = 0; l < W; ++l)
-            drho += acc[l];
-        drho_out[i] = scale ? scale[i] * drho : drho;
+        if (scale) {
+#pragma omp for schedule(static)
+            for (std::size_t i = 0; i < n; ++i)
+                drho_out[i] *= scale[i];
+        }
     }
+}
+} // namespace detail
+
+/// The pair loop of compute_density_rate on arrays: sources {x, y, vx, vy, f0 = the density the diffusion
+/// smooths, f1 = the weight of the divergence term (m), f2 = volume} of the n fluid particles, {x, y, vx, vy,
+/// -, f1} of the nw walls; per particle i (nullptr = 1 and delta_term)
+///     drho_i = scale_i sum_j (f1_j v_ij . x_ij - delta_i f2_j (f0_j - f0_i - rho^H_ji)) F_ij.
+/// The two-fluid solver runs it with f0 = rho~, f1 = f2 = V, scale = rho and delta = phi_l delta_term / rho.
+/// Fluid pairs are evaluated once and added to both particles (CellList::for_each_pair_once): with
+/// D = f0_j - f0_i - rho^H_ji, particle j receives (f1_i v_ij . x_ij + delta_j f2_i D) F_ij. Walls gather.
+template <int Dim, class Real, class Kernel>
+void density_rate(const Kernel& kernel, const TaitEquationOfState<Real>& eos, const Vec<Dim, Real>& gravity,
+                  const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
+                  const detail::PairSource<Real>& wsrc, std::size_t nw, const CellList<Dim, Real>& wall_cells,
+                  const Real* scale, const Real* delta, Real delta_term, Real* drho_out) {
+    if (delta)
+        density_rate_pairs(std::true_type{}, kernel, eos, gravity, fsrc, n, fluid_cells, wsrc, nw, wall_cells,
+                           scale, delta, delta_term, drho_out);
+    else
+        density_rate_pairs(std::false_type{}, kernel, eos, gravity, fsrc, n, fluid_cells, wsrc, nw,
+                           wall_cells, scale, delta, delta_term, drho_out);
 }
 
 /// Density rate of every fluid particle (continuity + delta-SPH); writes fluid.drho. The loops run over
-/// whole candidate ranges without branches (the kernel is zero beyond its support and every term vanishes
-/// for j = i), so they vectorise.
+/// whole candidate ranges without branches (the kernel is zero beyond its support), so they vectorise.
 template <int Dim, class Real, class Kernel>
 void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par,
                           const Vec<Dim, Real>& gravity, ParticleSet<Dim, Real>& fluid,
@@ -165,7 +215,9 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 
 /// The pair loop of compute_acceleration on arrays: sources {x, y, vx, vy, P = p/rho^2, 1/rho, m} of the n
 /// fluid particles and the nw walls, accelerations written to ax_out, ay_out. The two-fluid solver runs it on
-/// the pore water's intrinsic fields (two_fluid_solver.hpp).
+/// the pore water's intrinsic fields (two_fluid_solver.hpp). Fluid pairs are evaluated once
+/// (CellList::for_each_pair_once): the pair's G_ij = F_ij (visc_ij v_ij - coef_ij x_ij) is symmetric, so i
+/// receives m_j G_ij and j receives -m_i G_ij. Walls gather.
 template <int Dim, class Real, class Kernel>
 void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
                    const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
@@ -181,65 +233,107 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
     const Real gx = gravity[0], gy = gravity[1];
     const bool repulsion_on = par.wall_repulsion.strength > Real(0);
 
-#pragma omp parallel for schedule(static) if (n > kParallelPairThreshold)
-    for (std::size_t i = 0; i < n; ++i) {
-        const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i];
-        const Real Pi = fsrc.f0[i], invi = fsrc.f1[i];
-        alignas(64) Real acc_x[W] = {};
-        alignas(64) Real acc_y[W] = {};
-        const Vec<Dim, Real> pos{{xi, yi}};
-        // One block of candidates of one source set: positions, the velocities the viscous terms see,
-        // P, 1/rho, mass; with `repel`, the walls' repulsion (eta^2 in its 1/r^2 shrinks r0 by 1-3 %).
-        auto block = [&](auto repel, auto lanes, std::size_t start, int first, int last,
-                         const detail::PairSource<Real> src, Real* sum_x, Real* sum_y) {
-            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
-                              *const svy = src.vy + start;
-            const Real *const sP = src.f0 + start, *const sinv = src.f1 + start, *const sm = src.f2 + start;
-            // a local copy: the lanes load no captured field (else GCC leaves the loop scalar)
-            const WallRepulsion<Real> rep_at = par.wall_repulsion;
+    // One block of candidates of one source set: positions, the velocities the viscous terms see, P, 1/rho,
+    // mass; with `repel`, the walls' repulsion (eta^2 in its 1/r^2 shrinks r0 by 1-3 %); with `scatter`,
+    // -m_i G_ij into j's entries of out_x, out_y, unmasked in a `full` block and masked otherwise (lanes
+    // outside [first, last) may be another thread's particles).
+    auto block = [&](auto repel, auto scatter, auto full, auto lanes, std::size_t start, int first, int last,
+                     Real xi, Real yi, Real vxi, Real vyi, Real Pi, Real invi, Real mi,
+                     const detail::PairSource<Real> src, Real* out_x, Real* out_y, Real* sum_x, Real* sum_y) {
+        const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                          *const svy = src.vy + start;
+        const Real *const sP = src.f0 + start, *const sinv = src.f1 + start, *const sm = src.f2 + start;
+        Real *const ox = decltype(scatter)::value ? out_x + start : nullptr, *const oy =
+                                                                                 decltype(scatter)::value
+                                                                                     ? out_y + start
+                                                                                     : nullptr;
+        alignas(64) Real tx[decltype(lanes)::value], ty[decltype(lanes)::value]; // j's terms, partial block
+        // a local copy: the lanes load no captured field (else GCC leaves the loop scalar)
+        const WallRepulsion<Real> rep_at = par.wall_repulsion;
 #pragma omp simd
-            for (int l = 0; l < decltype(lanes)::value; ++l) {
-                const Real dx = xi - sx[l], dy = yi - sy[l];
-                const Real r2 = dx * dx + dy * dy;
-                const Real F = kernel_at.F(std::sqrt(r2));
-                const Real vx = vxi - svx[l], vy = vyi - svy[l];
-                const Real vr = std::min(Real(0), vx * dx + vy * dy);
-                const Real inv_r2 = Real(1) / (r2 + eta2);
-                // Pi_ij = -alpha c0 h v.r / ((r^2 + eta^2) rho_ij), rho_ij^-1 = (1/rho_i + 1/rho_j) / 2
-                const Real coef = Pi + sP[l] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[l]);
-                const Real visc = two_mu * invi * sinv[l] * r2 * inv_r2;
-                const bool in = l >= first && l < last;
-                const Real mF = in ? sm[l] * F : Real(0);
-                Real fx = mF * (visc * vx - coef * dx), fy = mF * (visc * vy - coef * dy);
-                if constexpr (decltype(repel)::value) {
-                    const Real rep = in ? rep_at.factor(inv_r2) : Real(0);
-                    fx += rep * dx;
-                    fy += rep * dy;
-                }
-                sum_x[l] += fx;
-                sum_y[l] += fy;
+        for (int l = 0; l < decltype(lanes)::value; ++l) {
+            const Real dx = xi - sx[l], dy = yi - sy[l];
+            const Real r2 = dx * dx + dy * dy;
+            const Real F = kernel_at.F(std::sqrt(r2));
+            const Real vx = vxi - svx[l], vy = vyi - svy[l];
+            const Real vr = std::min(Real(0), vx * dx + vy * dy);
+            const Real inv_r2 = Real(1) / (r2 + eta2);
+            // Pi_ij = -alpha c0 h v.r / ((r^2 + eta^2) rho_ij), rho_ij^-1 = (1/rho_i + 1/rho_j) / 2
+            const Real coef = Pi + sP[l] - half_alpha_c0_h * vr * inv_r2 * (invi + sinv[l]);
+            const Real visc = two_mu * invi * sinv[l] * r2 * inv_r2;
+            const bool in = decltype(full)::value || (l >= first && l < last);
+            const Real Gx = F * (visc * vx - coef * dx), Gy = F * (visc * vy - coef * dy);
+            Real fx = in ? sm[l] * Gx : Real(0), fy = in ? sm[l] * Gy : Real(0);
+            if constexpr (decltype(repel)::value) {
+                const Real rep = in ? rep_at.factor(inv_r2) : Real(0);
+                fx += rep * dx;
+                fy += rep * dy;
             }
-        };
-        fluid_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                block(std::false_type{}, lanes, start, first, last, fsrc, acc_x, acc_y);
-            });
-        });
-        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
-                if (repulsion_on) // single-phase water (strength 0) skips the term
-                    block(std::true_type{}, lanes, start, first, last, wsrc, acc_x, acc_y);
-                else
-                    block(std::false_type{}, lanes, start, first, last, wsrc, acc_x, acc_y);
-            });
-        });
-        Real ax = 0, ay = 0;
-        for (std::size_t l = 0; l < W; ++l) {
-            ax += acc_x[l];
-            ay += acc_y[l];
+            sum_x[l] += fx;
+            sum_y[l] += fy;
+            if constexpr (decltype(scatter)::value) {
+                const Real jx = mi * Gx, jy = mi * Gy;
+                if constexpr (decltype(full)::value) {
+                    ox[l] -= jx;
+                    oy[l] -= jy;
+                } else {
+                    tx[l] = jx;
+                    ty[l] = jy;
+                }
+            }
         }
-        ax_out[i] = ax + gx;
-        ay_out[i] = ay + gy;
+        if constexpr (decltype(scatter)::value && !decltype(full)::value)
+            for (int l = first; l < last; ++l) {
+                ox[l] -= tx[l];
+                oy[l] -= ty[l];
+            }
+    };
+
+#pragma omp parallel if (n > kParallelPairThreshold)
+    {
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            ax_out[i] = gx;
+            ay_out[i] = gy;
+        }
+        fluid_cells.for_each_pair_once(fsrc.x, [&](std::size_t i, auto&& partners) {
+            alignas(64) Real acc_x[W] = {};
+            alignas(64) Real acc_y[W] = {};
+            const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i];
+            const Real Pi = fsrc.f0[i], invi = fsrc.f1[i], mi = fsrc.f2[i];
+            const std::false_type no;
+            const std::true_type yes;
+            partners([&](std::size_t b, std::size_t e) {
+                detail::for_each_block<Real>(
+                    b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                        if (first == 0 && last == static_cast<int>(W))
+                            block(no, yes, yes, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi,
+                                  fsrc, ax_out, ay_out, acc_x, acc_y);
+                        else
+                            block(no, yes, no, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi,
+                                  fsrc, ax_out, ay_out, acc_x, acc_y);
+                    });
+            });
+            const Vec<Dim, Real> pos{{xi, yi}};
+            wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                detail::for_each_block<Real>(
+                    b, e, nw, [&](auto lanes, std::size_t start, int first, int last) {
+                        if (repulsion_on) // single-phase water (strength 0) skips the term
+                            block(yes, no, no, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi,
+                                  wsrc, nullptr, nullptr, acc_x, acc_y);
+                        else
+                            block(no, no, no, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi, wsrc,
+                                  nullptr, nullptr, acc_x, acc_y);
+                    });
+            });
+            Real ax = 0, ay = 0;
+            for (std::size_t l = 0; l < W; ++l) {
+                ax += acc_x[l];
+                ay += acc_y[l];
+            }
+            ax_out[i] += ax;
+            ay_out[i] += ay;
+        });
     }
 }
 

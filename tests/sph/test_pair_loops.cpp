@@ -1,0 +1,242 @@
+// The water's pair loops (wcsph.hpp), which evaluate each fluid pair once and add it to both particles,
+// against a direct O(n^2) sum of the formulas their comments state, and independent of the thread count.
+#include "granval/sph/kernels.hpp"
+#include "granval/sph/neighbours.hpp"
+#include "granval/sph/wcsph.hpp"
+
+#include <cmath>
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <random>
+#include <vector>
+
+using namespace granval::sph;
+
+namespace {
+
+/// A jittered lattice of fluid particles (spacing dx, random velocities, densities and pressures) over a
+/// floor and a left wall of wall particles, and everything the two loops take.
+template <class Real>
+struct PairLoopFixture {
+    static constexpr double dx = 0.01;
+    CubicSpline<2, Real> kernel{Real(1.2 * dx)};
+    WcsphParameters<Real> par;
+    Vec<2, Real> gravity{{Real(0.3), Real(-9.81)}};
+    ParticleSet<2, Real> fluid, wall;
+    CellGrid<2, Real> grid;
+    CellList<2, Real> fluid_cells, wall_cells;
+    std::vector<Real> f0, f1, f2, wf1, scale, delta, P, inv, wP, winv;
+
+    PairLoopFixture() {
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        par.eos = TaitEquationOfState<Real>{Real(1000), Real(30), Real(7)};
+        par.dynamic_viscosity = Real(1e-3);
+        par.artificial_viscosity = Real(0.1);
+        par.wall_repulsion = WallRepulsion<Real>{Real(5), Real(dx)};
+        fluid.name = "water";
+        wall.name = "wall";
+        std::int64_t id = 0;
+        for (int r = 0; r < 30; ++r)
+            for (int c = 0; c < 24; ++c) {
+                const Vec<2, Real> p{
+                    {Real((c + 0.5 + 0.2 * u(rng)) * dx), Real((r + 0.5 + 0.2 * u(rng)) * dx)}};
+                fluid.add(p, Real(1000 * (1 + 0.01 * u(rng))), Real(0.1), id++);
+                fluid.v[0].back() = Real(0.3 * u(rng));
+                fluid.v[1].back() = Real(0.3 * u(rng));
+                fluid.p.back() = Real(500 * (1 + u(rng)));
+            }
+        for (int layer = 1; layer <= 3; ++layer) {
+            for (int c = -3; c < 24; ++c)
+                wall.add(Vec<2, Real>{{Real((c + 0.5) * dx), Real((0.5 - layer) * dx)}}, Real(1000),
+                         Real(0.1), id++);
+            for (int r = 0; r < 30; ++r)
+                wall.add(Vec<2, Real>{{Real((0.5 - layer) * dx), Real((r + 0.5) * dx)}}, Real(1000),
+                         Real(0.1), id++);
+        }
+        for (std::size_t w = 0; w < wall.size(); ++w) {
+            wall.v[0][w] = Real(0.05 * u(rng));
+            wall.p[w] = Real(400 * (1 + u(rng)));
+        }
+        grid = CellGrid<2, Real>(Vec<2, Real>{{Real(-0.05), Real(-0.05)}},
+                                 Vec<2, Real>{{Real(0.3), Real(0.4)}}, Real(2) * kernel.h);
+        fluid_cells.build(grid, fluid);
+        wall_cells.build(grid, wall);
+        for (std::size_t i = 0; i < fluid.size(); ++i) {
+            f0.push_back(fluid.rho[i] * Real(1.1));
+            f1.push_back(fluid.m[i] / fluid.rho[i]);
+            f2.push_back(fluid.m[i] / fluid.rho[i] * Real(0.9));
+            scale.push_back(fluid.rho[i]);
+            delta.push_back(Real(0.5 + 0.5 * std::abs(u(rng))));
+            inv.push_back(Real(1) / fluid.rho[i]);
+            P.push_back(fluid.p[i] * inv.back() * inv.back());
+        }
+        for (std::size_t w = 0; w < wall.size(); ++w) {
+            wf1.push_back(wall.m[w] / wall.rho[w]);
+            winv.push_back(Real(1) / wall.rho[w]);
+            wP.push_back(wall.p[w] * winv.back() * winv.back());
+        }
+    }
+
+    detail::PairSource<Real> density_fluid() const {
+        return {fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(), fluid.v[1].data(),
+                f0.data(),         f1.data(),         f2.data()};
+    }
+    detail::PairSource<Real> density_wall() const {
+        return {wall.x[0].data(), wall.x[1].data(), wall.v[0].data(), wall.v[1].data(),
+                nullptr,          wf1.data(),       nullptr};
+    }
+    detail::PairSource<Real> momentum_fluid() const {
+        return {fluid.x[0].data(), fluid.x[1].data(), fluid.v[0].data(), fluid.v[1].data(),
+                P.data(),          inv.data(),        fluid.m.data()};
+    }
+    detail::PairSource<Real> momentum_wall() const {
+        return {wall.x[0].data(), wall.x[1].data(), wall.v[0].data(), wall.v[1].data(),
+                wP.data(),        winv.data(),      wall.m.data()};
+    }
+    std::vector<Real> density(bool per_particle, Real delta_term) const {
+        std::vector<Real> out(fluid.size());
+        density_rate(kernel, par.eos, gravity, density_fluid(), fluid.size(), fluid_cells, density_wall(),
+                     wall.size(), wall_cells, per_particle ? scale.data() : nullptr,
+                     per_particle ? delta.data() : nullptr, delta_term, out.data());
+        return out;
+    }
+    std::array<std::vector<Real>, 2> momentum() const {
+        std::array<std::vector<Real>, 2> out{std::vector<Real>(fluid.size()),
+                                             std::vector<Real>(fluid.size())};
+        momentum_rate(kernel, par, gravity, momentum_fluid(), fluid.size(), fluid_cells, momentum_wall(),
+                      wall.size(), wall_cells, out[0].data(), out[1].data());
+        return out;
+    }
+};
+
+/// drho_i of density_rate's comment, summed directly over every particle.
+template <class Real>
+double direct_density(const PairLoopFixture<Real>& f, std::size_t i, bool per_particle, double delta_term) {
+    const double c0 = f.par.eos.sound_speed, hydro = f.par.eos.reference_density / (c0 * c0);
+    const double delta_i = per_particle ? f.delta[i] : delta_term;
+    double sum = 0;
+    for (std::size_t j = 0; j < f.fluid.size(); ++j) {
+        if (j == i) continue;
+        const double dx = f.fluid.x[0][i] - f.fluid.x[0][j], dy = f.fluid.x[1][i] - f.fluid.x[1][j];
+        const double F = f.kernel.F(static_cast<Real>(std::sqrt(dx * dx + dy * dy)));
+        const double vr = (f.fluid.v[0][i] - f.fluid.v[0][j]) * dx + (f.fluid.v[1][i] - f.fluid.v[1][j]) * dy;
+        const double rho_h = -hydro * (f.gravity[0] * dx + f.gravity[1] * dy);
+        sum += (f.f1[j] * vr - delta_i * f.f2[j] * (f.f0[j] - f.f0[i] - rho_h)) * F;
+    }
+    for (std::size_t w = 0; w < f.wall.size(); ++w) {
+        const double dx = f.fluid.x[0][i] - f.wall.x[0][w], dy = f.fluid.x[1][i] - f.wall.x[1][w];
+        const double F = f.kernel.F(static_cast<Real>(std::sqrt(dx * dx + dy * dy)));
+        sum += f.wf1[w] *
+               ((f.fluid.v[0][i] - f.wall.v[0][w]) * dx + (f.fluid.v[1][i] - f.wall.v[1][w]) * dy) * F;
+    }
+    return per_particle ? f.scale[i] * sum : sum;
+}
+
+/// a_i of momentum_rate's comment (wcsph.hpp header), summed directly over every particle.
+template <class Real>
+std::array<double, 2> direct_acceleration(const PairLoopFixture<Real>& f, std::size_t i) {
+    const double h = f.kernel.h, eta2 = 0.01 * h * h, mu = f.par.dynamic_viscosity;
+    const double alpha_c0_h = f.par.artificial_viscosity * f.par.eos.sound_speed * h;
+    std::array<double, 2> a{f.gravity[0], f.gravity[1]};
+    auto add = [&](const ParticleSet<2, Real>& s, const std::vector<Real>& P, const std::vector<Real>& inv,
+                   std::size_t j, bool repel) {
+        const double dx = f.fluid.x[0][i] - s.x[0][j], dy = f.fluid.x[1][i] - s.x[1][j],
+                     r2 = dx * dx + dy * dy;
+        const double F = f.kernel.F(static_cast<Real>(std::sqrt(r2)));
+        const double vx = f.fluid.v[0][i] - s.v[0][j], vy = f.fluid.v[1][i] - s.v[1][j];
+        const double vr = std::min(0.0, vx * dx + vy * dy);
+        const double rho_ij = 2.0 / (f.inv[i] + inv[j]);
+        const double Pi_ij = -alpha_c0_h * vr / ((r2 + eta2) * rho_ij);
+        const double coef = f.P[i] + P[j] + Pi_ij;
+        const double visc = 2 * mu * f.inv[i] * inv[j] * r2 / (r2 + eta2);
+        a[0] += s.m[j] * F * (visc * vx - coef * dx);
+        a[1] += s.m[j] * F * (visc * vy - coef * dy);
+        if (repel) {
+            const double rep = f.par.wall_repulsion.factor(static_cast<Real>(1.0 / (r2 + eta2)));
+            a[0] += rep * dx;
+            a[1] += rep * dy;
+        }
+    };
+    for (std::size_t j = 0; j < f.fluid.size(); ++j)
+        if (j != i) add(f.fluid, f.P, f.inv, j, false);
+    for (std::size_t w = 0; w < f.wall.size(); ++w)
+        add(f.wall, f.wP, f.winv, w, true);
+    return a;
+}
+
+/// Largest |x| of a field: the scale of its round-off.
+double magnitude(const std::vector<double>& v) {
+    double m = 0;
+    for (const double x : v)
+        m = std::max(m, std::abs(x));
+    return m;
+}
+
+} // namespace
+
+TEST(WaterPairLoops, DensityRateMatchesADirectSumOfItsFormula) {
+    const PairLoopFixture<double> f;
+    for (const bool per_particle : {false, true}) {
+        const std::vector<double> got = f.density(per_particle, 0.02);
+        std::vector<double> want(got.size());
+        for (std::size_t i = 0; i < got.size(); ++i)
+            want[i] = direct_density(f, i, per_particle, 0.02);
+        const double tol = 1e-11 * magnitude(want);
+        ASSERT_GT(magnitude(want), 0.0);
+        for (std::size_t i = 0; i < got.size(); ++i)
+            ASSERT_NEAR(got[i], want[i], tol)
+                << "particle " << i << (per_particle ? " (per-particle delta)" : "");
+    }
+}
+
+TEST(WaterPairLoops, AccelerationMatchesADirectSumOfItsFormula) {
+    const PairLoopFixture<double> f;
+    const auto got = f.momentum();
+    std::array<std::vector<double>, 2> want{std::vector<double>(f.fluid.size()),
+                                            std::vector<double>(f.fluid.size())};
+    for (std::size_t i = 0; i < f.fluid.size(); ++i) {
+        const auto a = direct_acceleration(f, i);
+        want[0][i] = a[0];
+        want[1][i] = a[1];
+    }
+    for (int d = 0; d < 2; ++d) {
+        const double tol = 1e-11 * magnitude(want[d]);
+        for (std::size_t i = 0; i < f.fluid.size(); ++i)
+            ASSERT_NEAR(got[d][i], want[d][i], tol) << "particle " << i << ", component " << d;
+    }
+}
+
+TEST(WaterPairLoops, FluidPairsConserveMomentumToRoundOff) {
+    PairLoopFixture<double> f;
+    f.gravity = Vec<2, double>{{0.0, 0.0}};
+    f.wall = ParticleSet<2, double>{};
+    f.wall.name = "wall";
+    f.wall_cells.build(f.grid, f.wall);
+    const auto a = f.momentum();
+    double px = 0, py = 0, scale = 0;
+    for (std::size_t i = 0; i < f.fluid.size(); ++i) {
+        px += f.fluid.m[i] * a[0][i];
+        py += f.fluid.m[i] * a[1][i];
+        scale += f.fluid.m[i] * (std::abs(a[0][i]) + std::abs(a[1][i]));
+    }
+    ASSERT_GT(scale, 0.0);
+    EXPECT_LT(std::abs(px), 1e-13 * scale);
+    EXPECT_LT(std::abs(py), 1e-13 * scale);
+}
+
+TEST(WaterPairLoops, GiveTheSameBitsOnAnyThreadCount) {
+    const PairLoopFixture<float> f;
+    ASSERT_GT(f.fluid.size(), kParallelPairThreshold); // the loops run in parallel
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto d1 = f.density(true, 0.02f);
+    const auto m1 = f.momentum();
+    omp_set_num_threads(3); // more threads than rows of one colour would leave idle, on any machine
+    const auto d3 = f.density(true, 0.02f);
+    const auto m3 = f.momentum();
+    omp_set_num_threads(threads);
+    EXPECT_EQ(d1, d3);
+    EXPECT_EQ(m1[0], m3[0]);
+    EXPECT_EQ(m1[1], m3[1]);
+}
