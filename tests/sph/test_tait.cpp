@@ -27,3 +27,11 @@ TEST(Tait, HydrostaticDensityIncreasesWithDepth) {
     // to first order rho = rho0 (1 + p / (rho0 c0^2)); the second-order term is -(gamma-1)/2 (p/(rho0 c0^2))^2 rho0
     EXPECT_NEAR(eos.density(981.0f), 1000.0f * (1.0f + 981.0f / (1000.0f * 14.0f * 14.0f)), 0.1f);
 }
+
+TEST(Tait, TheProductsForGammaSevenAgreeWithPow) {
+    const TaitEquationOfState<double> seven{1000.0, 30.0, 7.0};
+    TaitEquationOfState<double> near_seven = seven;
+    near_seven.gamma = 7.0 * (1.0 + 1e-12); // takes std::pow
+    for (double rho = 950.0; rho <= 1050.0; rho += 0.37)
+        EXPECT_NEAR(seven.pressure(rho), near_seven.pressure(rho), 1e-8 * seven.stiffness()) << "rho " << rho;
+}

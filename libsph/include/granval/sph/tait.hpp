@@ -14,7 +14,12 @@ struct TaitEquationOfState {
 
     [[nodiscard]] constexpr Real stiffness() const { return sound_speed * sound_speed * reference_density / gamma; }
     [[nodiscard]] Real pressure(Real rho) const {
-        return stiffness() * (std::pow(rho / reference_density, gamma) - Real(1));
+        const Real x = rho / reference_density;
+        if (gamma == Real(7)) { // every case's exponent: three products instead of a pow (2-3 % of a step)
+            const Real x2 = x * x, x3 = x2 * x;
+            return stiffness() * (x3 * x3 * x - Real(1));
+        }
+        return stiffness() * (std::pow(x, gamma) - Real(1));
     }
     /// Inverse: the density at which the pressure is p (wall particles, hydrostatic initialisation).
     [[nodiscard]] Real density(Real p) const {
