@@ -104,6 +104,14 @@ const config::Schema& case_schema() {
                .default_value = std::string("instant"), .choices = {"instant", "lifted", "kept"}});
         s.add({.key = "gate.lift_speed", .kind = Kind::Real, .unit = "m/s",
                .doc = "upward speed of a lifted gate", .default_value = 1.0, .min = 0.0, .min_exclusive = true});
+        s.add({.key = "gate.wall_condition",
+               .kind = Kind::Choice,
+               .doc =
+                   "velocity condition of the soil at the gate; walls: as soil.wall_condition. A lifted "
+                   "no-slip gate "
+                   "shears the soil beside it at lift_speed / dx and heaves the column (docs/validation.md)",
+               .default_value = std::string("walls"),
+               .choices = {"walls", "free_slip", "no_slip"}});
         s.add({.key = "fluid.density", .kind = Kind::Real, .unit = "kg/m^3", .doc = "reference (intrinsic) density of the liquid",
                .default_value = 1000.0, .min = 0.0, .min_exclusive = true});
         s.add({.key = "fluid.dynamic_viscosity", .kind = Kind::Real, .unit = "Pa s",
@@ -266,6 +274,7 @@ CaseSpec resolve_case(const config::Config& c) {
     s.gate.x = c.real("gate.x") > 0 ? c.real("gate.x") : so.column_x0 + so.column_length;
     s.gate.removal = c.string("gate.removal");
     s.gate.lift_speed = c.real("gate.lift_speed");
+    s.gate.wall_condition = c.string("gate.wall_condition");
     if (so.present && s.gate.present && (s.gate.x < so.column_x0 + so.column_length - 1e-12 || s.gate.x >= s.tank_length))
         fail("gate.x = " + config::format_real(s.gate.x) + " m must lie between the column face (" +
              config::format_real(so.column_x0 + so.column_length) + " m) and the right wall (" +

@@ -145,6 +145,27 @@ TEST(SoilSolver, LiftedGateRisesAndLeaves) {
     EXPECT_TRUE(solver.find_non_finite().empty());
 }
 
+TEST(SoilSolver, AFreeSlipLiftedGateLeavesTheColumnTopWhereItWas) {
+    // A no-slip gate lifted at 0.8 m/s shears the soil beside it at 0.8 m/s per particle spacing and drags
+    // the column up (dx = 5 mm dry_loose: the top 24 mm higher at 0.08 s); a smooth gate slides past it.
+    auto top_rise = [](const std::string& gate_condition) {
+        Solver solver(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted", "gate.lift_speed=0.8",
+                                 "gate.wall_condition=" + gate_condition}));
+        solver.initialise();
+        const auto top = [&] {
+            return *std::max_element(solver.soil().x[1].begin(), solver.soil().x[1].end());
+        };
+        const double before = top();
+        solver.release();
+        while (solver.time() < 0.04)
+            solver.step(0.04 - solver.time());
+        return top() - before;
+    };
+    const double dx = 0.004, smooth = top_rise("free_slip"), rough = top_rise("no_slip");
+    EXPECT_LT(smooth, 0.1 * dx) << "a free-slip gate lifted the column top";
+    EXPECT_GT(rough, smooth + dx) << "gate.wall_condition = no_slip had no effect";
+}
+
 TEST(SoilSolver, FreeSlipFloorLetsTheColumnSpreadFartherThanNoSlip) {
     auto front_after = [](const std::vector<std::string>& sets) {
         std::vector<std::string> all{"soil.youngs_modulus=1e6"};

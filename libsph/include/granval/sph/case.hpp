@@ -51,6 +51,8 @@ struct GateSpec {
     double x = 0;                     ///< m, soil-side face
     std::string removal = "instant"; ///< "instant", "lifted" or "kept" (never removed)
     double lift_speed = 1.0;          ///< m/s
+    std::string wall_condition = "walls"; ///< the soil's condition at the gate: "walls"
+                                          ///< (soil.wall_condition), "free_slip" (a smooth gate) or "no_slip"
 };
 
 /// The case, resolved and checked for consistency (geometry fits, resolution sane).

@@ -57,6 +57,8 @@ public:
           bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
           buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
           free_slip_(c.soil.wall_condition == "free_slip"),
+          gate_free_slip_(c.gate.wall_condition == "walls" ? free_slip_
+                                                           : c.gate.wall_condition == "free_slip"),
           basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
@@ -372,7 +374,8 @@ private:
     void extrapolate_wall_state() {
         extrapolate_soil_wall_state<Dim, Real>(
             kernel_, wall_, soil_, soil_cells_, state_.stress, gravity_, external_a_,
-            SoilWallCondition<Real>{free_slip_, basal_tan_, gate_id0_}, wall_stress_, ghost_v_);
+            SoilWallCondition<Real>{free_slip_, basal_tan_, gate_id0_, gate_free_slip_}, wall_stress_,
+            ghost_v_);
     }
 
     void hold_density_floor() {
@@ -487,6 +490,7 @@ private:
     Real buoyant_fraction_; ///< 1 - rho~_l / rho~_s when submerged (the effective stress carries the buoyant
                             ///< weight), else 1
     bool free_slip_;
+    bool gate_free_slip_; ///< the same for the gate (gate.wall_condition)
     Real basal_tan_;
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     bool critical_state_;

@@ -38,6 +38,7 @@ struct SoilWallCondition {
     bool free_slip = false;    ///< mirror the tangential velocity and the shear stress (else no-slip)
     Real basal_tan = 0;        ///< tan(phi_b) of a frictional floor; 0 = the floor follows free_slip
     std::int64_t gate_id0 = 0; ///< wall particles with id >= gate_id0 belong to the gate (facing -x)
+    bool gate_free_slip = false; ///< the same for the gate's particles (gate.wall_condition)
 };
 
 /// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
@@ -138,7 +139,8 @@ void extrapolate_soil_wall_state(const Kernel& kernel, const ParticleSet<Dim, Re
         Vec<Dim, Real> vw;
         for (int d = 0; d < Dim; ++d)
             vw[d] = wall.v[d][w];
-        if (condition.free_slip || frictional_floor) {
+        const bool slip = wall.id[w] >= condition.gate_id0 ? condition.gate_free_slip : condition.free_slip;
+        if (slip || frictional_floor) {
             const Real vn = dot(vt, n), wn = dot(vw, n);
             for (int d = 0; d < Dim; ++d)
                 ghost_v[d][w] = vt[d] - Real(2) * (vn - wn) * n[d];
