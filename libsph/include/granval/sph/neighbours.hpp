@@ -68,23 +68,33 @@ public:
         grid_ = &grid;
         const std::size_t n = set.size();
         cell_.resize(n);
+        // The cell indices in parallel (the rest of the build is O(n) counting); a particle outside the grid
+        // is looked for again on one thread, since an exception cannot leave the parallel loop.
+        bool outside = false;
+#pragma omp parallel for schedule(static) reduction(|| : outside) if (n > kParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             const Vec<Dim, Real> p = set.position(i);
+            if (grid.inside(p))
+                cell_[i] = grid.index(p);
+            else
+                outside = true;
+        }
+        for (std::size_t i = 0; i < n && outside; ++i) {
+            const Vec<Dim, Real> p = set.position(i);
             if (!grid.inside(p))
-                throw Error(set.name + " particle " + std::to_string(set.id[i]) + " at (" + std::to_string(p[0]) +
-                            ", " + std::to_string(p[1]) + ") m is outside the domain [" + std::to_string(grid.lo()[0]) +
-                            ", " + std::to_string(grid.hi()[0]) + "] x [" + std::to_string(grid.lo()[1]) + ", " +
+                throw Error(set.name + " particle " + std::to_string(set.id[i]) + " at (" +
+                            std::to_string(p[0]) + ", " + std::to_string(p[1]) +
+                            ") m is outside the domain [" + std::to_string(grid.lo()[0]) + ", " +
+                            std::to_string(grid.hi()[0]) + "] x [" + std::to_string(grid.lo()[1]) + ", " +
                             std::to_string(grid.hi()[1]) + "] m (position non-finite or particle escaped)");
-            cell_[i] = grid.index(p);
         }
         start_.assign(static_cast<std::size_t>(grid.cells()) + 1, 0);
         for (std::size_t i = 0; i < n; ++i) ++start_[static_cast<std::size_t>(cell_[i]) + 1];
         for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
         order_.resize(n);
-        {
-            std::vector<std::int64_t> fill(start_.begin(), start_.end() - 1);
-            for (std::size_t i = 0; i < n; ++i) order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_[i])]++)] = i;
-        }
+        fill_.assign(start_.begin(), start_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            order_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_[i])]++)] = i;
         bool sorted = true;
         for (std::size_t i = 0; i < n && sorted; ++i) sorted = order_[i] == i;
         if (!sorted) permute(set);
@@ -176,6 +186,7 @@ private:
     const CellGrid<Dim, Real>* grid_ = nullptr;
     std::vector<std::int64_t> cell_;
     std::vector<std::int64_t> start_;
+    std::vector<std::int64_t> fill_; ///< build()'s next free slot per cell (kept: no allocation per step)
     std::vector<std::size_t> order_;
     std::vector<Real> scratch_real_;
     std::vector<std::int64_t> scratch_int_;
