@@ -59,8 +59,12 @@ const config::Schema& case_schema() {
         s.add({.key = "soil.artificial_stress", .kind = Kind::Real, .unit = "-",
                .doc = "epsilon of the Gray-Monaghan (2001) artificial stress against the tensile instability; 0 = off",
                .default_value = 0.3, .min = 0.0, .max = 1.0});
-        s.add({.key = "soil.wall_condition", .kind = Kind::Choice, .doc = "velocity condition of the soil at walls and gate",
-               .default_value = std::string("no_slip"), .choices = {"no_slip", "free_slip"}});
+        s.add({.key = "soil.wall_condition",
+               .kind = Kind::Choice,
+               .doc = "velocity condition of the soil at the tank walls (and at the gate, unless "
+                      "gate.wall_condition)",
+               .default_value = std::string("no_slip"),
+               .choices = {"no_slip", "free_slip"}});
         s.add({.key = "soil.basal_friction", .kind = Kind::Real, .unit = "deg",
                .doc = "Coulomb friction angle of the floor (free-slip floor, shear stress capped at tan(phi_b) |sigma_yy|); "
                       "0 = the floor follows soil.wall_condition", .default_value = 0.0, .min = 0.0, .max = 90.0,

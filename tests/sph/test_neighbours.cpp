@@ -86,7 +86,7 @@ TEST(CellList, PairOnceVisitsEveryPairWithinTheSupportExactlyOnce) {
         cells.build(grid, a);
         std::set<std::pair<std::int64_t, std::int64_t>> found, expected;
         std::size_t visits = 0;
-        cells.for_each_pair_once(a.x[0].data(), [&](std::size_t i, auto&& partners) {
+        cells.for_each_pair_once([&](std::size_t i, auto&& partners) {
             partners([&](std::size_t b, std::size_t e) {
                 for (std::size_t j = b; j < e; ++j) {
                     ASSERT_NE(i, j);

@@ -27,7 +27,8 @@ struct PairLoopFixture {
     CellList<2, Real> fluid_cells, wall_cells;
     std::vector<Real> f0, f1, f2, wf1, scale, delta, P, inv, wP, winv;
 
-    PairLoopFixture() {
+    /// rows x cols fluid particles (the default: 720, above the loops' parallel threshold).
+    explicit PairLoopFixture(int rows = 30, int cols = 24) {
         std::mt19937 rng(7);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         par.eos = TaitEquationOfState<Real>{Real(1000), Real(30), Real(7)};
@@ -37,8 +38,8 @@ struct PairLoopFixture {
         fluid.name = "water";
         wall.name = "wall";
         std::int64_t id = 0;
-        for (int r = 0; r < 30; ++r)
-            for (int c = 0; c < 24; ++c) {
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) {
                 const Vec<2, Real> p{
                     {Real((c + 0.5 + 0.2 * u(rng)) * dx), Real((r + 0.5 + 0.2 * u(rng)) * dx)}};
                 fluid.add(p, Real(1000 * (1 + 0.01 * u(rng))), Real(0.1), id++);
@@ -47,10 +48,10 @@ struct PairLoopFixture {
                 fluid.p.back() = Real(500 * (1 + u(rng)));
             }
         for (int layer = 1; layer <= 3; ++layer) {
-            for (int c = -3; c < 24; ++c)
+            for (int c = -3; c < cols; ++c)
                 wall.add(Vec<2, Real>{{Real((c + 0.5) * dx), Real((0.5 - layer) * dx)}}, Real(1000),
                          Real(0.1), id++);
-            for (int r = 0; r < 30; ++r)
+            for (int r = 0; r < rows; ++r)
                 wall.add(Vec<2, Real>{{Real((0.5 - layer) * dx), Real((r + 0.5) * dx)}}, Real(1000),
                          Real(0.1), id++);
         }
@@ -176,34 +177,37 @@ double magnitude(const std::vector<double>& v) {
 } // namespace
 
 TEST(WaterPairLoops, DensityRateMatchesADirectSumOfItsFormula) {
-    const PairLoopFixture<double> f;
-    for (const bool per_particle : {false, true}) {
-        const std::vector<double> got = f.density(per_particle, 0.02);
-        std::vector<double> want(got.size());
-        for (std::size_t i = 0; i < got.size(); ++i)
-            want[i] = direct_density(f, i, per_particle, 0.02);
-        const double tol = 1e-11 * magnitude(want);
-        ASSERT_GT(magnitude(want), 0.0);
-        for (std::size_t i = 0; i < got.size(); ++i)
-            ASSERT_NEAR(got[i], want[i], tol)
-                << "particle " << i << (per_particle ? " (per-particle delta)" : "");
-    }
+    for (const auto& f :
+         {PairLoopFixture<double>{}, PairLoopFixture<double>{2, 3}}) // 720, and 6 < one lane block
+        for (const bool per_particle : {false, true}) {
+            const std::vector<double> got = f.density(per_particle, 0.02);
+            std::vector<double> want(got.size());
+            for (std::size_t i = 0; i < got.size(); ++i)
+                want[i] = direct_density(f, i, per_particle, 0.02);
+            const double tol = 1e-11 * magnitude(want);
+            ASSERT_GT(magnitude(want), 0.0);
+            for (std::size_t i = 0; i < got.size(); ++i)
+                ASSERT_NEAR(got[i], want[i], tol)
+                    << "particle " << i << (per_particle ? " (per-particle delta)" : "");
+        }
 }
 
 TEST(WaterPairLoops, AccelerationMatchesADirectSumOfItsFormula) {
-    const PairLoopFixture<double> f;
-    const auto got = f.momentum();
-    std::array<std::vector<double>, 2> want{std::vector<double>(f.fluid.size()),
-                                            std::vector<double>(f.fluid.size())};
-    for (std::size_t i = 0; i < f.fluid.size(); ++i) {
-        const auto a = direct_acceleration(f, i);
-        want[0][i] = a[0];
-        want[1][i] = a[1];
-    }
-    for (int d = 0; d < 2; ++d) {
-        const double tol = 1e-11 * magnitude(want[d]);
-        for (std::size_t i = 0; i < f.fluid.size(); ++i)
-            ASSERT_NEAR(got[d][i], want[d][i], tol) << "particle " << i << ", component " << d;
+    for (const auto& f :
+         {PairLoopFixture<double>{}, PairLoopFixture<double>{2, 3}}) { // 720, and 6 < one lane block
+        const auto got = f.momentum();
+        std::array<std::vector<double>, 2> want{std::vector<double>(f.fluid.size()),
+                                                std::vector<double>(f.fluid.size())};
+        for (std::size_t i = 0; i < f.fluid.size(); ++i) {
+            const auto a = direct_acceleration(f, i);
+            want[0][i] = a[0];
+            want[1][i] = a[1];
+        }
+        for (int d = 0; d < 2; ++d) {
+            const double tol = 1e-11 * magnitude(want[d]);
+            for (std::size_t i = 0; i < f.fluid.size(); ++i)
+                ASSERT_NEAR(got[d][i], want[d][i], tol) << "particle " << i << ", component " << d;
+        }
     }
 }
 
@@ -230,13 +234,14 @@ TEST(WaterPairLoops, GiveTheSameBitsOnAnyThreadCount) {
     ASSERT_GT(f.fluid.size(), kParallelPairThreshold); // the loops run in parallel
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
-    const auto d1 = f.density(true, 0.02f);
+    const auto d1 = f.density(true, 0.02f), u1 = f.density(false, 0.02f);
     const auto m1 = f.momentum();
     omp_set_num_threads(3); // more threads than rows of one colour would leave idle, on any machine
-    const auto d3 = f.density(true, 0.02f);
+    const auto d3 = f.density(true, 0.02f), u3 = f.density(false, 0.02f);
     const auto m3 = f.momentum();
     omp_set_num_threads(threads);
     EXPECT_EQ(d1, d3);
+    EXPECT_EQ(u1, u3);
     EXPECT_EQ(m1[0], m3[0]);
     EXPECT_EQ(m1[1], m3[1]);
 }

@@ -147,7 +147,8 @@ TEST(SoilSolver, LiftedGateRisesAndLeaves) {
 
 TEST(SoilSolver, AFreeSlipLiftedGateLeavesTheColumnTopWhereItWas) {
     // A no-slip gate lifted at 0.8 m/s shears the soil beside it at 0.8 m/s per particle spacing and drags
-    // the column up (dx = 5 mm dry_loose: the top 24 mm higher at 0.08 s); a smooth gate slides past it.
+    // the column up (dry_loose at dx = 5 mm: the top 24 mm higher at 0.08 s, docs/models.md; this smaller
+    // column at dx = 4 mm is asked for more than dx by 0.04 s); a smooth gate slides past it.
     auto top_rise = [](const std::string& gate_condition) {
         Solver solver(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted", "gate.lift_speed=0.8",
                                  "gate.wall_condition=" + gate_condition}));

@@ -97,7 +97,13 @@ public:
             order_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_[i])]++)] = i;
         bool sorted = true;
         for (std::size_t i = 0; i < n && sorted; ++i) sorted = order_[i] == i;
-        if (!sorted) permute(set);
+        if (!sorted) {
+            permute(set);
+            fill_.resize(n); // the cells in the new order, for for_each_pair_once
+            for (std::size_t i = 0; i < n; ++i)
+                fill_[i] = cell_[order_[i]];
+            cell_.swap(fill_);
+        }
     }
 
     /// Calls f(begin, end) for each contiguous index range that holds the candidates near position p.
@@ -130,17 +136,18 @@ public:
     /// both particles (Newton's third law by construction, half the pair evaluations of a gathering loop).
     /// Calls visit(i, partners) for every particle i; partners(f) calls f(b, e) for each of i's 1 + reach
     /// contiguous ranges of partners j: the rest of its cell row, [i + 1, end of cell cx + reach), and cells
-    /// cx - reach .. cx + reach of each of the `reach` rows above. `x` is the set's x coordinates (as sorted
-    /// by build()).
+    /// cx - reach .. cx + reach of each of the `reach` rows above, cx being i's cell of the last build().
     ///
     /// Called inside an `omp parallel` region it shares the rows among the threads: a row's pairs touch
     /// only that row and the `reach` rows above, so rows reach + 1 apart share no particle and run
     /// concurrently; the rows of one colour (y mod (reach + 1)) run, then the next colour's, a barrier
     /// between them. visit may therefore add into particle j's entries of a shared array without atomics.
     /// Each entry receives its terms in an order fixed by the particles alone, never by the thread count,
-    /// so results do not depend on it. Outside a parallel region it runs on the calling thread.
+    /// so results do not depend on it. Outside a parallel region it runs on the calling thread. Inside one,
+    /// every thread of the team must call it (it holds worksharing loops: not from `single`, `master` or a
+    /// branch some threads skip), and visit may write only the entries of i and of the partners it is given.
     template <class Visit>
-    void for_each_pair_once(const Real* x, Visit&& visit) const {
+    void for_each_pair_once(Visit&& visit) const {
         const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
         for (std::int64_t colour = 0; colour <= r; ++colour) {
 #pragma omp for schedule(dynamic, 1)
@@ -148,7 +155,7 @@ public:
                 const std::size_t row_end = row_begin(y + 1);
                 const std::int64_t y1 = std::min<std::int64_t>(y + r, ny - 1);
                 for (std::size_t i = row_begin(y); i < row_end; ++i) {
-                    const std::int64_t cx = grid_->coord(0, x[i]);
+                    const std::int64_t cx = cell_[i] - y * nx;
                     const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0);
                     const std::int64_t x1 = std::min<std::int64_t>(cx + r, nx - 1);
                     visit(i, [&](auto&& f) {
@@ -184,9 +191,9 @@ private:
     }
 
     const CellGrid<Dim, Real>* grid_ = nullptr;
-    std::vector<std::int64_t> cell_;
+    std::vector<std::int64_t> cell_; ///< cell of each particle, in the sorted order once build() returns
     std::vector<std::int64_t> start_;
-    std::vector<std::int64_t> fill_; ///< build()'s next free slot per cell (kept: no allocation per step)
+    std::vector<std::int64_t> fill_; ///< build()'s scratch: next free slot per cell, then the sorted cells
     std::vector<std::size_t> order_;
     std::vector<Real> scratch_real_;
     std::vector<std::int64_t> scratch_int_;

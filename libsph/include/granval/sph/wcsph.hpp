@@ -138,7 +138,7 @@ void density_rate_pairs(PerParticleDelta, const Kernel& kernel, const TaitEquati
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i)
             drho_out[i] = 0;
-        fluid_cells.for_each_pair_once(fsrc.x, [&](std::size_t i, auto&& partners) {
+        fluid_cells.for_each_pair_once([&](std::size_t i, auto&& partners) {
             const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i], rhoi = fsrc.f0[i];
             const Real mi = fsrc.f1[i], voli = fsrc.f2[i];
             const Real delta_i = PerParticleDelta::value ? delta[i] : delta_term;
@@ -216,8 +216,8 @@ void compute_density_rate(const Kernel& kernel, const WcsphParameters<Real>& par
 /// The pair loop of compute_acceleration on arrays: sources {x, y, vx, vy, P = p/rho^2, 1/rho, m} of the n
 /// fluid particles and the nw walls, accelerations written to ax_out, ay_out. The two-fluid solver runs it on
 /// the pore water's intrinsic fields (two_fluid_solver.hpp). Fluid pairs are evaluated once
-/// (CellList::for_each_pair_once): the pair's G_ij = F_ij (visc_ij v_ij - coef_ij x_ij) is symmetric, so i
-/// receives m_j G_ij and j receives -m_i G_ij. Walls gather.
+/// (CellList::for_each_pair_once): the pair's G_ij = F_ij (visc_ij v_ij - coef_ij x_ij) is antisymmetric
+/// (G_ji = -G_ij), so i receives m_j G_ij and j receives -m_i G_ij. Walls gather.
 template <int Dim, class Real, class Kernel>
 void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const Vec<Dim, Real>& gravity,
                    const detail::PairSource<Real>& fsrc, std::size_t n, const CellList<Dim, Real>& fluid_cells,
@@ -296,7 +296,7 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
             ax_out[i] = gx;
             ay_out[i] = gy;
         }
-        fluid_cells.for_each_pair_once(fsrc.x, [&](std::size_t i, auto&& partners) {
+        fluid_cells.for_each_pair_once([&](std::size_t i, auto&& partners) {
             alignas(64) Real acc_x[W] = {};
             alignas(64) Real acc_y[W] = {};
             const Real xi = fsrc.x[i], yi = fsrc.y[i], vxi = fsrc.vx[i], vyi = fsrc.vy[i];
