@@ -110,10 +110,9 @@ const config::Schema& case_schema() {
                .doc = "upward speed of a lifted gate", .default_value = 1.0, .min = 0.0, .min_exclusive = true});
         s.add({.key = "gate.wall_condition",
                .kind = Kind::Choice,
-               .doc =
-                   "velocity condition of the soil at the gate; walls: as soil.wall_condition. A lifted "
-                   "no-slip gate "
-                   "shears the soil beside it at lift_speed / dx and heaves the column (docs/validation.md)",
+               .doc = "velocity condition of the soil at the gate; walls: as soil.wall_condition. A lifted "
+                      "no-slip gate shears the soil beside it at lift_speed / dx and heaves the column "
+                      "(docs/models.md)",
                .default_value = std::string("walls"),
                .choices = {"walls", "free_slip", "no_slip"}});
         s.add({.key = "fluid.density", .kind = Kind::Real, .unit = "kg/m^3", .doc = "reference (intrinsic) density of the liquid",

@@ -46,4 +46,18 @@ inline void for_each_block(std::size_t b, std::size_t e, std::size_t n, Block&& 
     }
 }
 
+/// As for_each_block, for loops that also add into the candidates' own entries of a shared array (each pair
+/// once, CellList::for_each_pair_once): block(full, lanes, start, first, last) with full = std::true_type
+/// when every lane of the block is active, so that it may store unmasked, else std::false_type (the lanes
+/// outside [first, last) may be another thread's particles: store only the active ones).
+template <class Real, class Block>
+inline void for_each_block_scattering(std::size_t b, std::size_t e, std::size_t n, Block&& block) {
+    for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+        if (first == 0 && last == decltype(lanes)::value)
+            block(std::true_type{}, lanes, start, first, last);
+        else
+            block(std::false_type{}, lanes, start, first, last);
+    });
+}
+
 } // namespace granval::sph::detail

@@ -92,8 +92,8 @@ void density_rate_pairs(PerParticleDelta, const Kernel& kernel, const TaitEquati
     const auto kernel_at = kernel.evaluator(); // by value: no divisions, hoisted
 
     // One block of candidates: lanes l are the partners start + l. i's terms add into its lane array `sum`;
-    // with `scatter` (fluid partners), j's terms add into `out`, unmasked in a `full` block and masked
-    // otherwise (lanes outside [first, last) may be another thread's particles).
+    // with `scatter` (fluid partners), j's terms add into `out`: straight from the lanes in a `full` block,
+    // else one by one over the active lanes (for_each_block_scattering).
     auto block = [&](auto scatter, auto full, auto lanes, std::size_t start, int first, int last, Real xi,
                      Real yi, Real vxi, Real vyi, Real rhoi, Real mi, Real voli, Real delta_i,
                      const PairSource<Real> src, const Real* sdelta, Real* out, Real* sum) {
@@ -144,14 +144,11 @@ void density_rate_pairs(PerParticleDelta, const Kernel& kernel, const TaitEquati
             const Real delta_i = PerParticleDelta::value ? delta[i] : delta_term;
             alignas(64) Real acc[W] = {};
             partners([&](std::size_t b, std::size_t e) {
-                for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                    if (first == 0 && last == static_cast<int>(W))
-                        block(std::true_type{}, std::true_type{}, lanes, start, first, last, xi, yi, vxi, vyi,
-                              rhoi, mi, voli, delta_i, fsrc, delta, drho_out, acc);
-                    else
-                        block(std::true_type{}, std::false_type{}, lanes, start, first, last, xi, yi, vxi,
-                              vyi, rhoi, mi, voli, delta_i, fsrc, delta, drho_out, acc);
-                });
+                for_each_block_scattering<Real>(
+                    b, e, n, [&](auto full, auto lanes, std::size_t start, int first, int last) {
+                        block(std::true_type{}, full, lanes, start, first, last, xi, yi, vxi, vyi, rhoi, mi,
+                              voli, delta_i, fsrc, delta, drho_out, acc);
+                    });
             });
             const Vec<Dim, Real> pos{{xi, yi}};
             wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
@@ -235,8 +232,8 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
 
     // One block of candidates of one source set: positions, the velocities the viscous terms see, P, 1/rho,
     // mass; with `repel`, the walls' repulsion (eta^2 in its 1/r^2 shrinks r0 by 1-3 %); with `scatter`,
-    // -m_i G_ij into j's entries of out_x, out_y, unmasked in a `full` block and masked otherwise (lanes
-    // outside [first, last) may be another thread's particles).
+    // -m_i G_ij into j's entries of out_x, out_y: straight from the lanes in a `full` block, else one by one
+    // over the active lanes (for_each_block_scattering).
     auto block = [&](auto repel, auto scatter, auto full, auto lanes, std::size_t start, int first, int last,
                      Real xi, Real yi, Real vxi, Real vyi, Real Pi, Real invi, Real mi,
                      const detail::PairSource<Real> src, Real* out_x, Real* out_y, Real* sum_x, Real* sum_y) {
@@ -304,14 +301,10 @@ void momentum_rate(const Kernel& kernel, const WcsphParameters<Real>& par, const
             const std::false_type no;
             const std::true_type yes;
             partners([&](std::size_t b, std::size_t e) {
-                detail::for_each_block<Real>(
-                    b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-                        if (first == 0 && last == static_cast<int>(W))
-                            block(no, yes, yes, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi,
-                                  fsrc, ax_out, ay_out, acc_x, acc_y);
-                        else
-                            block(no, yes, no, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi,
-                                  fsrc, ax_out, ay_out, acc_x, acc_y);
+                detail::for_each_block_scattering<Real>(
+                    b, e, n, [&](auto full, auto lanes, std::size_t start, int first, int last) {
+                        block(no, yes, full, lanes, start, first, last, xi, yi, vxi, vyi, Pi, invi, mi, fsrc,
+                              ax_out, ay_out, acc_x, acc_y);
                     });
             });
             const Vec<Dim, Real> pos{{xi, yi}};
