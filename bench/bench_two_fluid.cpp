@@ -1,6 +1,8 @@
 // Benchmark of the two-fluid step (not a test): particle-steps per second of a submerged collapse case
 // (soil + water particles; walls excluded from the count), the time step, and the wall time one simulated
-// second would take, for a case file at a given resolution and thread count.
+// second would take, for a case file at a given resolution and thread count. A step advances every particle
+// by the water's dt (the soil in sub-steps, sph.soil_substeps), so compare the wall time per simulated second
+// across sub-step settings, not the particle-steps.
 //   bench_two_fluid CASE.toml DX THREADS STEPS [key=value ...]     (sph.precision=float for float)
 #include "granval/core/schema.hpp"
 #include "granval/sph/case.hpp"
@@ -31,10 +33,11 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
     const double n = static_cast<double>(solver.soil().size() + solver.water().size());
     std::printf(
         "%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
-        "%.3e particle-steps/s, mean dt %.3e s, %.0f s of wall time per simulated second\n",
+        "%.3e particle-steps/s, mean dt %.3e s (soil sub-steps %d), %.0f s of wall time per simulated "
+        "second\n",
         spec.name.c_str(), spec.precision.c_str(), spec.dx, solver.soil().size(), solver.water().size(),
         solver.wall().size(), solver.water_wall().size(), omp_get_max_threads(), steps, wall,
-        n * steps / wall, simulated / steps, wall / simulated);
+        n * steps / wall, simulated / steps, solver.last_substeps(), wall / simulated);
 }
 
 } // namespace

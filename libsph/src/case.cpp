@@ -166,6 +166,16 @@ const config::Schema& case_schema() {
                .default_value = 5.0, .min = 0.0, .max = 100.0});
         s.add({.key = "sph.cfl", .kind = Kind::Real, .unit = "-", .doc = "Courant number of the acoustic time-step limit",
                .default_value = 0.25, .min = 0.0, .max = 1.0, .min_exclusive = true});
+        s.add({.key = "sph.soil_substeps",
+               .kind = Kind::Integer,
+               .doc = "submerged cases: most soil sub-steps per water step. The skeleton's elastic limit "
+                      "(E = 150 MPa: 0.78 us at dx = 1.25 mm) is 3.2x below the pore water's (2.5 us), so "
+                      "the water takes its own step and the soil sub-steps inside it, each within the "
+                      "soil's limit (3 at Table I's E); 0 = as many as that needs (at most 32), 1 = both "
+                      "phases in lockstep at the smaller limit (docs/models.md)",
+               .default_value = std::int64_t{0},
+               .min = 0.0,
+               .max = 32.0});
         s.add({.key = "sph.wall_layers", .kind = Kind::Integer, .doc = "layers of wall particles (must cover the support 2h)",
                .default_value = std::int64_t{4}, .min = 1.0, .max = 10.0});
         s.add({.key = "sph.wall_condition", .kind = Kind::Choice, .doc = "velocity condition of the fluid at walls",
@@ -335,6 +345,7 @@ CaseSpec resolve_case(const config::Config& c) {
     s.wall_condition = c.string("sph.wall_condition");
     s.precision = c.string("sph.precision");
     s.threads = static_cast<int>(c.integer("sph.threads"));
+    s.soil_substeps = static_cast<int>(c.integer("sph.soil_substeps"));
     const double support = 2.0 * s.smoothing_ratio * s.dx;
     if (s.wall_layers * s.dx < support - 1e-12 * s.dx)
         fail("sph.wall_layers = " + std::to_string(s.wall_layers) + " layers of " + config::format_real(s.dx) +

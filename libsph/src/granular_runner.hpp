@@ -229,7 +229,9 @@ public: // the time loop's callbacks
               << ",\n  \"hydraulic_conductivity\": " << config::format_real(spec_.pore.hydraulic_conductivity)
               << ",\n  \"hydraulic_conductivity_from\": \""
               << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
-              << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed);
+              << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed)
+              << ",\n  \"soil_substeps\": " << spec_.soil_substeps
+              << ",\n  \"soil_steps\": " << solver_.soil_solver().steps();
             return o.str();
         }
         return {};

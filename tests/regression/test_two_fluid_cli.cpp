@@ -106,11 +106,11 @@ TEST(TwoFluidCollapse, BadSubmergedInputFailsNamingTheKey) {
 
 TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
     // Covers the soil's checkpoint too (SoilSolver::save/restore: stress, plastic strain, solid fraction,
-    // gate). E = 15 MPa only for speed: the checkpoint does not depend on it.
+    // gate), and at Table I's E the soil's sub-steps (3 per water step here, docs/models.md).
     const std::string args =
         "simulate " + source("data/cases/water_loose.toml") +
         " --dx 0.005 --end-time 0.08 --quiet --set output.particles=false --set output.interval=0.01"
-        " --set soil.youngs_modulus=15e6 --set sph.threads=1";
+        " --set sph.threads=1";
     const fs::path whole = fresh_dir("two_fluid_whole"), cut = fresh_dir("two_fluid_cut");
     ASSERT_EQ(run(args + " --out " + whole.string()).code, 0);
     const int code = run_and_interrupt(args + " --out " + cut.string(), cut / "case.resolved.toml", 2.0);
@@ -130,4 +130,13 @@ TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
             << i;
         EXPECT_NEAR(a.at("excess_pore_pressure_mean")[i], b.at("excess_pore_pressure_mean")[i], 1e-3) << i;
     }
+    EXPECT_NE(read_text(cut / "run.json").find("\"soil_substeps\": 0,"), std::string::npos);
+    const std::string whole_json = read_text(whole / "run.json"), cut_json = read_text(cut / "run.json");
+    auto count = [](const std::string& js, const std::string& key) {
+        const auto at = js.find("\"" + key + "\": ");
+        return at == std::string::npos ? -1L : std::stol(js.substr(at + key.size() + 4));
+    };
+    EXPECT_EQ(count(cut_json, "soil_steps"), count(whole_json, "soil_steps"));
+    EXPECT_GE(count(whole_json, "soil_steps"), 2 * count(whole_json, "steps"))
+        << "at Table I's E the soil sub-steps: " << whole_json;
 }

@@ -6,8 +6,12 @@
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/two_fluid_solver.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <memory>
+#include <tuple>
 
 using namespace granval;
 using namespace granval::sph;
@@ -252,6 +256,114 @@ TEST(TwoFluidSolver, ColumnBehindClosedGateStaysAtRestInWater) {
     EXPECT_GT(pp.particles, 10u);
     EXPECT_LT(std::abs(pp.excess_mean), 0.05 * 1000.0 * 9.81 * 0.04)
         << "Pa, against the hydrostatic 392 Pa at the base";
+}
+
+TEST(TwoFluidSolver, StiffSoilSubStepsInsideTheWatersStep) {
+    // Table I's E = 150 MPa: the soil's elastic limit (P-wave speed 383 m/s) is about a quarter of the pore
+    // water's (c0 = 94 m/s here), so the soil takes sub-steps and the water its own, longer step.
+    const std::vector<std::string> stiff{"soil.youngs_modulus=150e6"};
+    auto sets = [&](std::vector<std::string> more) {
+        more.insert(more.begin(), stiff.begin(), stiff.end());
+        return submerged_case(more);
+    };
+    Solver lock(sets({"sph.soil_substeps=1"}));
+    lock.initialise();
+    const double soil_dt = lock.soil_solver().stable_dt(), water_dt = lock.water_stable_dt();
+    ASSERT_LT(3.0 * soil_dt, water_dt) << "the case must make the soil the stiffer phase";
+    EXPECT_DOUBLE_EQ(lock.step(1.0), soil_dt) << "lockstep: both at the smaller limit";
+    EXPECT_EQ(lock.last_substeps(), 1);
+
+    Solver sub(sets({}));
+    sub.initialise();
+    const double dt = sub.step(1.0);
+    const int n = sub.last_substeps();
+    EXPECT_GE(n, 3);
+    EXPECT_LE(dt, water_dt) << "the water's own limit";
+    EXPECT_LE(dt / n, soil_dt * (1 + 1e-12)) << "every sub-step within the soil's limit";
+    EXPECT_GT(dt / (n - 1), soil_dt) << "no more sub-steps than needed, or one more for the full water step";
+    EXPECT_DOUBLE_EQ(sub.soil_solver().time(), sub.time());
+
+    Solver capped(sets({"sph.soil_substeps=2"}));
+    capped.initialise();
+    EXPECT_DOUBLE_EQ(capped.step(1.0), 2.0 * soil_dt);
+    EXPECT_EQ(capped.last_substeps(), 2);
+
+    // Glycerine-like k = 5e-5 m/s: the drag's relaxation time tau = 1 / (C_d (1/rho_s + 1/rho_l)) with
+    // Eq. (14)'s C_d = phi_l^2 rho~_l g / k at phi_s = 0.6 is 10 us, so the sub-stepped water step is held
+    // to tau / 2 (the split drag then misses the drainage velocity by at most 2 %).
+    Solver slow(sets({"fluid.hydraulic_conductivity=5e-5"}));
+    slow.initialise();
+    const double tau = drag_relaxation_time(0.6 * 2500.0, 0.4 * 1000.0, 0.4 * 0.4 * 1000.0 * 9.81 / 5e-5);
+    ASSERT_LT(0.5 * tau, water_dt);
+    ASSERT_GT(0.5 * tau, soil_dt);
+    EXPECT_LE(slow.step(1.0), 0.5 * tau * (1 + 1e-12));
+    EXPECT_GT(slow.last_dt(), soil_dt);
+
+    EXPECT_NE(error_of({"sph.soil_substeps=-1"}).find("sph.soil_substeps"), std::string::npos);
+}
+
+TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
+    // The same collapse (gate removed at t = 0, loose, critical-state dilatancy) to 0.07 s, twice with the
+    // same water step of about 8 us: (a) in lockstep, the soil at its own limit of 7.9 us (E = 15 MPa, CFL
+    // 0.2), (b) sub-stepped, the soil in 4 sub-steps of 2 us (CFL 0.05) inside each water step of 8 us, so
+    // the soil's step is 4x shorter. The soft pore water (c0 = 30 m/s) makes (b)'s water step as long as
+    // (a)'s. The sub-steps must not move the grains otherwise than (a) does: measured, no grain differs by
+    // more than 2 um, 0.1 % of the largest displacement (1.8 mm). What the grains' displacements do depend on
+    // is the water's step itself, to first order (docs/models.md "Soil sub-steps": at 0.1 s the mean one
+    // grows by 1.2 % from a lockstep of 2 us to one of 8 us, and by 4.5 % more with 4 sub-steps in 32 us).
+    const std::vector<std::string> common{"fluid.sound_speed=30", "gate.removal=\"instant\"",
+                                          "soil.dilatancy_model=\"critical_state\"",
+                                          "soil.initial_solid_fraction=0.55"};
+    constexpr double kEnd = 0.07;
+    auto run = [&](const std::vector<std::string>& more) {
+        std::vector<std::string> sets = common;
+        sets.insert(sets.end(), more.begin(), more.end());
+        auto solver = std::make_unique<Solver>(submerged_case(sets));
+        solver->initialise();
+        solver->release();
+        solver->step(1.0);
+        const int n = solver->last_substeps();
+        const double dt = solver->last_dt();
+        while (solver->time() < kEnd - 1e-12)
+            solver->step(kEnd - solver->time());
+        return std::tuple{std::move(solver), n, dt};
+    };
+    const auto [lock, n_lock, dt_lock] = run({"sph.soil_substeps=1"});
+    const auto [sub, n_sub, dt_sub] = run({"sph.cfl=0.05"});
+    EXPECT_EQ(n_lock, 1);
+    EXPECT_EQ(n_sub, 4);
+    EXPECT_NEAR(dt_sub, dt_lock, 0.05 * dt_lock) << "s: the same water step";
+    auto positions_by_id = [](const Solver& s) {
+        const auto& soil = s.soil();
+        std::vector<std::array<double, 2>> x(soil.size());
+        for (std::size_t k = 0; k < soil.size(); ++k)
+            x[static_cast<std::size_t>(soil.id[k])] = {soil.x[0][k], soil.x[1][k]};
+        return x;
+    };
+    Solver start(submerged_case(common));
+    start.initialise();
+    const auto x0 = positions_by_id(start), xl = positions_by_id(*lock), xs = positions_by_id(*sub);
+    double largest = 0.0, worst = 0.0;
+    std::array<double, 2> mean_l{0, 0}, mean_s{0, 0};
+    for (std::size_t k = 0; k < x0.size(); ++k) {
+        largest = std::max(largest, std::hypot(xl[k][0] - x0[k][0], xl[k][1] - x0[k][1]));
+        worst = std::max(worst, std::hypot(xl[k][0] - xs[k][0], xl[k][1] - xs[k][1]));
+        for (int d = 0; d < 2; ++d) {
+            mean_l[d] += (xl[k][d] - x0[k][d]) / static_cast<double>(x0.size());
+            mean_s[d] += (xs[k][d] - x0[k][d]) / static_cast<double>(x0.size());
+        }
+    }
+    RecordProperty("largest_displacement_m", std::to_string(largest));
+    RecordProperty("largest_difference_m", std::to_string(worst));
+    EXPECT_GT(largest, 1.5e-3) << "m: the column must have moved";
+    EXPECT_LT(worst, 0.01 * largest) << "m, against the largest displacement " << largest << " m";
+    for (int d = 0; d < 2; ++d) {
+        EXPECT_GT(std::abs(mean_l[d]), 5e-4) << "m, mean displacement along " << d;
+        EXPECT_NEAR(mean_s[d], mean_l[d], 0.003 * std::abs(mean_l[d])) << "m, mean displacement along " << d;
+    }
+    const PorePressureSummary pl = lock->pore_pressure_summary(), ps = sub->pore_pressure_summary();
+    EXPECT_GT(pl.excess_mean, 20.0) << "Pa: the loose column compacts";
+    EXPECT_NEAR(ps.excess_mean, pl.excess_mean, 0.01 * pl.excess_mean) << "Pa";
 }
 
 TEST(TwoFluidSolver, WallRepulsionActsOnlyOnPoreWaterSinkingIntoTheFloor) {

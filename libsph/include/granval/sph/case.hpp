@@ -70,6 +70,7 @@ struct CaseSpec {
     double wall_repulsion; ///< D / (g H) of the pore water's wall force (models/wall_repulsion.hpp)
     std::string kernel, wall_condition, precision;
     int wall_layers, threads;
+    int soil_substeps = 0; ///< submerged: most soil sub-steps per water step (0 = automatic, 1 = lockstep)
     // time and output
     double end_time, relaxation, output_interval, profile_dx, checkpoint_interval;
     double front_thickness = 0; ///< m, run.json's runout_at_thickness; 0 = none

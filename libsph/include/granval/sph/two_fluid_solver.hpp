@@ -5,10 +5,19 @@
 // interaction force of Eq. (13), f_s = -phi_s grad p + C_d (v_l - v_s), f_l = -f_s.
 //
 // One time step read as the algorithm:
-//   dt -> half kick (both) -> drift (both) -> cell lists (both) -> soil stress update (and solid fraction,
-//   Eq. 8) -> water continuity -> volume fractions: phi_s at every water particle from the soil ->
-//   intrinsic water density and Tait pressure -> water walls -> buoyancy on the soil -> accelerations ->
-//   half kick (both) -> Darcy drag over dt (exact pairwise relaxation) -> clock.
+//   dt -> water: half kick, drift, cell list -> soil: n sub-steps of dt/n (half kick, drift, cell list,
+//   stress update and solid fraction of Eq. 8, and but for the last one forces and half kick) -> volume
+//   fractions: phi_s at every water particle from the soil -> water continuity -> intrinsic water density and
+//   Tait pressure -> water walls -> buoyancy on the soil -> accelerations -> half kick (both) -> Darcy drag
+//   over dt (exact pairwise relaxation) -> clock.
+//
+// Soil sub-steps (sph.soil_substeps, docs/models.md). The skeleton is far stiffer than the pore water: at
+// Table I's E its P-wave speed is 383 m/s against the water's c0 = 120 m/s, so its CFL limit is 3.2x shorter.
+// The water takes its own step and the soil the fewest sub-steps that keep each within the soil's limit
+// (n = 3 or 4 at E = 150 MPa), which halves the wall time of a simulated second. The first n - 1 sub-steps
+// feel the buoyancy of the water's last pressure field (it changes on the pore-pressure diffusion time, 4 ms,
+// against a step of 2.5 us), the drag acts once per water step, and the water's step is held below half the
+// drag's relaxation time unless the soil's own limit is longer (the split drag then errs by < 2 %).
 //
 // Volume fractions. Water and soil particles both carry APPARENT (partial) densities rho = phi rho~, so each
 // particle's volume m / rho is the mixture volume it stands for (dx^2 at the start, in and outside the
@@ -82,6 +91,16 @@ struct PorePressureSummary {
     std::size_t particles = 0;                              ///< water particles counted as inside
 };
 
+/// Most soil sub-steps per water step when sph.soil_substeps = 0 (automatic).
+inline constexpr int kMaxSoilSubsteps = 32;
+/// Longest water step, in drag relaxation times, that sub-stepping may take (TwoFluidSolver::step).
+inline constexpr double kSubstepDragFraction = 0.5;
+/// Cost of a soil sub-step per soil particle over the cost of the rest of a step per water particle (the
+/// water, the drag, the fractions and the buoyancy): 2.5, measured on water_loose at dx = 1.25 mm (a lockstep
+/// step 5.0 ms, the soil's part 1.7 ms of it, 3 072 soil and 15 360 water particles; docs/benchmarks.md).
+/// It only picks between two sub-step counts that are both stable.
+inline constexpr double kSoilStepCost = 2.5;
+
 template <int Dim, class Real, class Kernel>
 class TwoFluidSolver {
 public:
@@ -103,6 +122,12 @@ public:
         criteria_.cfl = static_cast<Real>(c.cfl);
         wcsph_.wall_repulsion =
             WallRepulsion<Real>::monaghan(c.wall_repulsion, c.gravity, c.water_surface, c.dx);
+        {
+            const Real phi_s = static_cast<Real>(c.soil.solid_fraction), phi_l = Real(1) - phi_s;
+            const Real rho_l = static_cast<Real>(c.density);
+            drag_time_ = drag_relaxation_time(phi_s * grain_density_, phi_l * rho_l,
+                                              drag_.coefficient(phi_l, rho_l, static_cast<Real>(c.gravity)));
+        }
         volume0_ = static_cast<Real>(c.dx * c.dx);
         full_sum_ = static_cast<Real>(full_lattice_sum(kernel_, c.dx));
         wall_state_.volume = volume0_;
@@ -147,35 +172,57 @@ public:
         soil_.reset_history();
     }
 
-    /// Advances by one step of at most max_dt; returns the step taken.
+    /// Advances by one step of at most max_dt; returns the step taken. The water takes one step of dt and
+    /// the soil n sub-steps of dt / n inside it (sph.soil_substeps; header comment).
     Real step(Real max_dt) {
-        const Real dt = std::min(stable_dt(), max_dt);
-        soil_.begin_step(dt);
+        const Real soil_dt = soil_.stable_dt();
+        Real target = std::min(water_stable_dt(), max_dt);
+        // Sub-steps never stretch the water's step past half the drag's relaxation time (unless the soil's
+        // own limit is longer): the split drag's error on the drainage velocity, (x/2) coth(x/2) - 1 ~ x^2 /
+        // 12 for x = dt / tau, stays below 2 % (header comment).
+        if (case_.soil_substeps != 1)
+            target =
+                std::min(target, std::max(soil_dt, static_cast<Real>(kSubstepDragFraction) * drag_time_));
+        const int n = soil_substeps_for(target, soil_dt);
+        const Real dt = std::min(target, static_cast<Real>(n) * soil_dt);
+        const Real sub_dt = dt / static_cast<Real>(n);
         Integrator::kick(water_, Real(0.5) * dt);
         Integrator::drift_positions(water_, dt);
         water_cells_.build(grid_, water_);
-        soil_.update_state(dt);
+        // All but the last soil sub-step see the buoyancy of the last water step (the water pressure is
+        // that of t, the soil's positions move by less than v dt); the last one takes the new one.
+        for (int k = 0; k < n; ++k) {
+            soil_.begin_step(sub_dt);
+            soil_.update_state(sub_dt);
+            if (k + 1 < n) soil_.end_step(sub_dt);
+        }
         time_ += static_cast<double>(dt); // the state below is that of t + dt
         mixture_fractions();              // at the drifted positions, with the soil's new solid fractions
         intrinsic_density();
         water_density_rate();
         Integrator::drift_density(water_, dt);
         update_forces_after_soil_state();
-        soil_.end_step(dt);
+        soil_.end_step(sub_dt);
         Integrator::kick(water_, Real(0.5) * dt);
         exchange_drag(dt);
         ++steps_;
         last_dt_ = dt;
+        last_substeps_ = n;
         return dt;
     }
 
-    /// The soil's elastic and force limits and the water's acoustic, viscous and force limits; no drag limit.
-    [[nodiscard]] Real stable_dt() const {
+    /// The step a lockstep solver would take: the soil's and the water's limits together, no drag limit.
+    [[nodiscard]] Real stable_dt() const { return std::min(soil_.stable_dt(), water_stable_dt()); }
+
+    /// The water's acoustic, viscous and force limits.
+    [[nodiscard]] Real water_stable_dt() const {
         const auto [vmax, amax] = max_speed_and_acceleration(water_);
         const Real nu = viscosity_ / eos_.reference_density;
-        return std::min(soil_.stable_dt(),
-                        criteria_.limits(kernel_.h, eos_.sound_speed, vmax, nu, amax).min());
+        return criteria_.limits(kernel_.h, eos_.sound_speed, vmax, nu, amax).min();
     }
+
+    /// Soil sub-steps per water step of the last step (1 = lockstep).
+    [[nodiscard]] int last_substeps() const { return last_substeps_; }
 
     /// First non-finite field of either phase, as text naming the particle; empty when all are finite.
     [[nodiscard]] std::string find_non_finite() const {
@@ -330,6 +377,24 @@ public:
     void drag_step(Real dt) { exchange_drag(dt); }
 
 private:
+    /// Soil sub-steps for a water step of at most target, the soil's limit being soil_dt: 1 when the soil's
+    /// limit is the longer; else floor(target / soil_dt) (a water step a little shorter than target) or one
+    /// more (the full target), whichever costs less per simulated second by the particle counts and
+    /// kSoilStepCost; at most sph.soil_substeps (0: kMaxSoilSubsteps). It depends on the state only through
+    /// the limits, so a run's steps are reproducible.
+    [[nodiscard]] int soil_substeps_for(Real target, Real soil_dt) const {
+        const int cap = case_.soil_substeps > 0 ? case_.soil_substeps : kMaxSoilSubsteps;
+        if (!(soil_dt > Real(0)) || !(target > soil_dt)) return 1;
+        const double ratio = static_cast<double>(target) / static_cast<double>(soil_dt);
+        if (ratio >= cap) return cap;
+        const int fewer = static_cast<int>(std::floor(ratio)); // >= 1, < cap
+        const double water = static_cast<double>(water_.size());
+        const double soil = kSoilStepCost * static_cast<double>(soil_.soil().size());
+        const double cost_fewer = (water + fewer * soil) / (fewer * static_cast<double>(soil_dt));
+        const double cost_more = (water + (fewer + 1) * soil) / static_cast<double>(target);
+        return cost_fewer <= cost_more ? fewer : fewer + 1;
+    }
+
     void update_forces() {
         mixture_fractions();
         intrinsic_state();
@@ -587,6 +652,8 @@ private:
     double time_ = 0.0;
     long steps_ = 0;
     Real last_dt_ = 0;
+    int last_substeps_ = 1;
+    Real drag_time_ = 0; ///< s, the drag's relaxation time at the column's initial packing
 };
 
 } // namespace granval::sph
