@@ -1,9 +1,12 @@
-// The water's pair loops (wcsph.hpp), which evaluate each fluid pair once and add it to both particles,
-// against a direct O(n^2) sum of the formulas their comments state, and independent of the thread count.
+// The water's pair loops (wcsph.hpp), which evaluate each fluid pair once and add it to both particles, and
+// the soil's momentum (soil_operators.hpp, which gathers), against a direct O(n^2) sum of the formulas their
+// comments state, and independent of the thread count.
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/neighbours.hpp"
+#include "granval/sph/soil_operators.hpp"
 #include "granval/sph/wcsph.hpp"
 
+#include <array>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -174,6 +177,115 @@ double magnitude(const std::vector<double>& v) {
     return m;
 }
 
+/// A jittered lattice of soil particles with random velocities, densities, stresses sigma/rho^2 and
+/// artificial stresses, over a floor and a left wall whose floor particles are flagged; rows x cols soil
+/// particles (the default: 2 400, above kSoilParallelThreshold).
+template <class Real>
+struct SoilLoopFixture {
+    static constexpr double dx = 0.005;
+    CubicSpline<2, Real> kernel{Real(1.2 * dx)};
+    SoilMomentumParameters<Real> par{Real(0.1), Real(120), Real(0)};
+    ParticleSet<2, Real> soil, wall;
+    CellGrid<2, Real> grid;
+    CellList<2, Real> soil_cells, wall_cells;
+    std::array<std::vector<Real>, 6> S, WS; ///< sxx, syy, sxy, rxx, ryy, rxy (walls: R = 0)
+    std::vector<Real> on_floor;
+
+    explicit SoilLoopFixture(int rows = 50, int cols = 48) {
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        par.w_dx = kernel.W(Real(dx));
+        std::int64_t id = 0;
+        for (int r = 0; r < rows; ++r)
+            for (int c = 0; c < cols; ++c) {
+                const Vec<2, Real> p{
+                    {Real((c + 0.5 + 0.2 * u(rng)) * dx), Real((r + 0.5 + 0.2 * u(rng)) * dx)}};
+                soil.add(p, Real(1500 * (1 + 0.05 * u(rng))), Real(0.0375), id++);
+                soil.v[0].back() = Real(0.3 * u(rng));
+                soil.v[1].back() = Real(0.3 * u(rng));
+            }
+        for (int layer = 1; layer <= 3; ++layer) {
+            for (int c = -3; c < cols; ++c)
+                wall.add(Vec<2, Real>{{Real((c + 0.5) * dx), Real((0.5 - layer) * dx)}}, Real(1500),
+                         Real(0.0375), id++);
+            for (int r = 0; r < rows; ++r)
+                wall.add(Vec<2, Real>{{Real((0.5 - layer) * dx), Real((r + 0.5) * dx)}}, Real(1500),
+                         Real(0.0375), id++);
+        }
+        for (std::size_t w = 0; w < wall.size(); ++w)
+            wall.v[0][w] = Real(0.05 * u(rng));
+        grid = CellGrid<2, Real>(Vec<2, Real>{{Real(-0.03), Real(-0.03)}},
+                                 Vec<2, Real>{{Real(0.3), Real(0.3)}}, Real(2) * kernel.h);
+        soil_cells.build(grid, soil);
+        wall_cells.build(grid, wall);
+        for (std::size_t i = 0; i < soil.size(); ++i) {
+            const double inv2 = 1.0 / (double(soil.rho[i]) * double(soil.rho[i]));
+            S[0].push_back(Real(-2000 * (1 + 0.5 * u(rng)) * inv2));
+            S[1].push_back(Real(-3000 * (1 + 0.5 * u(rng)) * inv2));
+            S[2].push_back(Real(800 * u(rng) * inv2));
+            for (int k = 3; k < 6; ++k)
+                S[k].push_back(Real(100 * u(rng) * inv2));
+        }
+        for (std::size_t w = 0; w < wall.size(); ++w) {
+            const double inv2 = 1.0 / (1500.0 * 1500.0);
+            WS[0].push_back(Real(-2500 * (1 + 0.5 * u(rng)) * inv2));
+            WS[1].push_back(Real(-3500 * (1 + 0.5 * u(rng)) * inv2));
+            WS[2].push_back(Real(500 * u(rng) * inv2));
+            for (int k = 3; k < 6; ++k)
+                WS[k].push_back(Real(0));
+            on_floor.push_back(wall.x[1][w] < 0 && wall.x[0][w] > 0 ? Real(1) : Real(0));
+        }
+    }
+
+    static SoilStressSource<Real> source(const ParticleSet<2, Real>& set,
+                                         const std::array<std::vector<Real>, 6>& s) {
+        return {set.x[0].data(), set.x[1].data(), set.v[0].data(), set.v[1].data(),
+                set.m.data(),    set.rho.data(),  s[0].data(),     s[1].data(),
+                s[2].data(),     s[3].data(),     s[4].data(),     s[5].data()};
+    }
+    /// ax, ay, floor_x, floor_y of soil_momentum_rate.
+    std::array<std::vector<Real>, 4> momentum() const {
+        std::array<std::vector<Real>, 4> out;
+        for (auto& o : out)
+            o.assign(soil.size(), Real(-7)); // overwritten, not added to
+        soil_momentum_rate(kernel, par, source(soil, S), soil.size(), soil_cells, source(wall, WS),
+                           wall.size(), on_floor.data(), wall_cells, out[0].data(), out[1].data(),
+                           out[2].data(), out[3].data());
+        return out;
+    }
+};
+
+/// The soil momentum's pair sum of soil_operators.hpp's header, and the floor's share, summed directly.
+template <class Real>
+std::array<double, 4> direct_soil_momentum(const SoilLoopFixture<Real>& f, std::size_t i) {
+    const double h = f.kernel.h, eta2 = 0.01 * h * h,
+                 alpha_c_h = f.par.artificial_viscosity * f.par.wave_speed * h;
+    std::array<double, 4> a{0, 0, 0, 0};
+    auto add = [&](const ParticleSet<2, Real>& s, const std::array<std::vector<Real>, 6>& S, std::size_t j,
+                   double floor) {
+        const double dx = f.soil.x[0][i] - s.x[0][j], dy = f.soil.x[1][i] - s.x[1][j], r2 = dx * dx + dy * dy;
+        const double r = std::sqrt(r2);
+        const double F = f.kernel.F(static_cast<Real>(r));
+        const double vr = (f.soil.v[0][i] - s.v[0][j]) * dx + (f.soil.v[1][i] - s.v[1][j]) * dy;
+        const double rho_ij = 0.5 * (f.soil.rho[i] + s.rho[j]);
+        const double Pi = vr < 0 ? -alpha_c_h * vr / ((r2 + eta2) * rho_ij) : 0.0;
+        const double fn = std::pow(f.kernel.W(static_cast<Real>(r)) / f.par.w_dx, 4);
+        const double txx = f.S[0][i] + S[0][j] + fn * (f.S[3][i] + S[3][j]) - Pi;
+        const double tyy = f.S[1][i] + S[1][j] + fn * (f.S[4][i] + S[4][j]) - Pi;
+        const double txy = f.S[2][i] + S[2][j] + fn * (f.S[5][i] + S[5][j]);
+        const double fx = s.m[j] * (txx * dx + txy * dy) * F, fy = s.m[j] * (txy * dx + tyy * dy) * F;
+        a[0] += fx;
+        a[1] += fy;
+        a[2] += floor * fx;
+        a[3] += floor * fy;
+    };
+    for (std::size_t j = 0; j < f.soil.size(); ++j)
+        if (j != i) add(f.soil, f.S, j, 0.0);
+    for (std::size_t w = 0; w < f.wall.size(); ++w)
+        add(f.wall, f.WS, w, f.on_floor[w]);
+    return a;
+}
+
 } // namespace
 
 TEST(WaterPairLoops, DensityRateMatchesADirectSumOfItsFormula) {
@@ -244,4 +356,53 @@ TEST(WaterPairLoops, GiveTheSameBitsOnAnyThreadCount) {
     EXPECT_EQ(u1, u3);
     EXPECT_EQ(m1[0], m3[0]);
     EXPECT_EQ(m1[1], m3[1]);
+}
+
+TEST(SoilPairLoops, MomentumMatchesADirectSumOfItsFormula) {
+    for (const auto& f : {SoilLoopFixture<double>{}, SoilLoopFixture<double>{2, 3}}) { // 2 400, and 6
+        const auto got = f.momentum();
+        std::array<std::vector<double>, 4> want;
+        for (auto& w : want)
+            w.resize(f.soil.size());
+        for (std::size_t i = 0; i < f.soil.size(); ++i) {
+            const auto a = direct_soil_momentum(f, i);
+            for (int d = 0; d < 4; ++d)
+                want[d][i] = a[d];
+        }
+        for (int d = 0; d < 4; ++d) {
+            ASSERT_GT(magnitude(want[d]), 0.0) << d;
+            const double tol = 1e-11 * magnitude(want[d]);
+            for (std::size_t i = 0; i < f.soil.size(); ++i)
+                ASSERT_NEAR(got[d][i], want[d][i], tol) << "particle " << i << ", output " << d;
+        }
+    }
+}
+
+TEST(SoilPairLoops, SoilPairsConserveMomentumToRoundOff) {
+    SoilLoopFixture<double> f;
+    f.wall = ParticleSet<2, double>{};
+    f.wall_cells.build(f.grid, f.wall);
+    const auto a = f.momentum();
+    double px = 0, py = 0, scale = 0;
+    for (std::size_t i = 0; i < f.soil.size(); ++i) {
+        px += f.soil.m[i] * a[0][i];
+        py += f.soil.m[i] * a[1][i];
+        scale += f.soil.m[i] * (std::abs(a[0][i]) + std::abs(a[1][i]));
+    }
+    ASSERT_GT(scale, 0.0);
+    EXPECT_LT(std::abs(px), 1e-13 * scale);
+    EXPECT_LT(std::abs(py), 1e-13 * scale);
+}
+
+TEST(SoilPairLoops, MomentumGivesTheSameBitsOnAnyThreadCount) {
+    const SoilLoopFixture<float> f;
+    ASSERT_GT(f.soil.size(), kSoilParallelThreshold); // the loop runs in parallel
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto m1 = f.momentum();
+    omp_set_num_threads(3);
+    const auto m3 = f.momentum();
+    omp_set_num_threads(threads);
+    for (int d = 0; d < 4; ++d)
+        EXPECT_EQ(m1[d], m3[d]) << d;
 }
