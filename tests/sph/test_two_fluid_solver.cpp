@@ -11,6 +11,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 #include <memory>
+#include <omp.h>
 #include <tuple>
 
 using namespace granval;
@@ -314,6 +315,10 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     const std::vector<std::string> common{"fluid.sound_speed=30", "gate.removal=\"instant\"",
                                           "soil.dilatancy_model=\"critical_state\"",
                                           "soil.initial_solid_fraction=0.55"};
+    // One thread: the small sets' pair loops would run in parallel (above kParallelPairThreshold) and, beside
+    // other tests on a 2-core machine, spend the run in their barriers (335 s instead of 20 s in CI).
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
     constexpr double kEnd = 0.07;
     auto run = [&](const std::vector<std::string>& more) {
         std::vector<std::string> sets = common;
@@ -330,6 +335,7 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     };
     const auto [lock, n_lock, dt_lock] = run({"sph.soil_substeps=1"});
     const auto [sub, n_sub, dt_sub] = run({"sph.cfl=0.05"});
+    omp_set_num_threads(threads);
     EXPECT_EQ(n_lock, 1);
     EXPECT_EQ(n_sub, 4);
     EXPECT_NEAR(dt_sub, dt_lock, 0.05 * dt_lock) << "s: the same water step";
