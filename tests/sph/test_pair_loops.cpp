@@ -286,6 +286,22 @@ std::array<double, 4> direct_soil_momentum(const SoilLoopFixture<Real>& f, std::
     return a;
 }
 
+/// The total momentum sum_i m_i a_i of a set whose accelerations come from its own pairs only: zero to
+/// round-off (relative to sum_i m_i |a_i|) when every pair's terms are equal and opposite.
+template <class Real>
+void expect_momentum_conserved(const std::vector<Real>& m, const std::vector<Real>& ax,
+                               const std::vector<Real>& ay) {
+    double px = 0, py = 0, scale = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        px += m[i] * ax[i];
+        py += m[i] * ay[i];
+        scale += m[i] * (std::abs(ax[i]) + std::abs(ay[i]));
+    }
+    ASSERT_GT(scale, 0.0);
+    EXPECT_LT(std::abs(px), 1e-13 * scale);
+    EXPECT_LT(std::abs(py), 1e-13 * scale);
+}
+
 } // namespace
 
 TEST(WaterPairLoops, DensityRateMatchesADirectSumOfItsFormula) {
@@ -330,15 +346,7 @@ TEST(WaterPairLoops, FluidPairsConserveMomentumToRoundOff) {
     f.wall.name = "wall";
     f.wall_cells.build(f.grid, f.wall);
     const auto a = f.momentum();
-    double px = 0, py = 0, scale = 0;
-    for (std::size_t i = 0; i < f.fluid.size(); ++i) {
-        px += f.fluid.m[i] * a[0][i];
-        py += f.fluid.m[i] * a[1][i];
-        scale += f.fluid.m[i] * (std::abs(a[0][i]) + std::abs(a[1][i]));
-    }
-    ASSERT_GT(scale, 0.0);
-    EXPECT_LT(std::abs(px), 1e-13 * scale);
-    EXPECT_LT(std::abs(py), 1e-13 * scale);
+    expect_momentum_conserved(f.fluid.m, a[0], a[1]);
 }
 
 TEST(WaterPairLoops, GiveTheSameBitsOnAnyThreadCount) {
@@ -383,15 +391,7 @@ TEST(SoilPairLoops, SoilPairsConserveMomentumToRoundOff) {
     f.wall = ParticleSet<2, double>{};
     f.wall_cells.build(f.grid, f.wall);
     const auto a = f.momentum();
-    double px = 0, py = 0, scale = 0;
-    for (std::size_t i = 0; i < f.soil.size(); ++i) {
-        px += f.soil.m[i] * a[0][i];
-        py += f.soil.m[i] * a[1][i];
-        scale += f.soil.m[i] * (std::abs(a[0][i]) + std::abs(a[1][i]));
-    }
-    ASSERT_GT(scale, 0.0);
-    EXPECT_LT(std::abs(px), 1e-13 * scale);
-    EXPECT_LT(std::abs(py), 1e-13 * scale);
+    expect_momentum_conserved(f.soil.m, a[0], a[1]);
 }
 
 TEST(SoilPairLoops, MomentumGivesTheSameBitsOnAnyThreadCount) {
