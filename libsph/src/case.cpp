@@ -171,8 +171,8 @@ const config::Schema& case_schema() {
                .doc = "submerged cases: most soil sub-steps per water step. The skeleton's elastic limit "
                       "(E = 150 MPa: 0.78 us at dx = 1.25 mm) is 3.2x below the pore water's (2.5 us), so "
                       "the water takes its own step and the soil sub-steps inside it, each within the "
-                      "soil's limit (3 at Table I's E); 0 = as many as that needs (at most 32), 1 = both "
-                      "phases in lockstep at the smaller limit (docs/models.md)",
+                      "soil's limit (3 at Table I's E, dx = 1.25 mm); 0 = as many as that needs (at most "
+                      "32), 1 = both phases in lockstep at the smaller limit (docs/models.md)",
                .default_value = std::int64_t{0},
                .min = 0.0,
                .max = 32.0});

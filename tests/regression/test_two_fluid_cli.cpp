@@ -113,6 +113,14 @@ TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
         " --set sph.threads=1";
     const fs::path whole = fresh_dir("two_fluid_whole"), cut = fresh_dir("two_fluid_cut");
     ASSERT_EQ(run(args + " --out " + whole.string()).code, 0);
+    auto count = [](const std::string& js, const std::string& key) {
+        const auto at = js.find("\"" + key + "\": ");
+        return at == std::string::npos ? -1L : std::stol(js.substr(at + key.size() + 4));
+    };
+    const std::string whole_json = read_text(whole / "run.json");
+    EXPECT_EQ(count(whole_json, "soil_substeps"), 0) << whole_json;
+    EXPECT_GE(count(whole_json, "soil_steps"), 2 * count(whole_json, "steps"))
+        << "at Table I's E the soil sub-steps: " << whole_json;
     const int code = run_and_interrupt(args + " --out " + cut.string(), cut / "case.resolved.toml", 2.0);
     if (code == 0) GTEST_SKIP() << "the run finished before the signal; nothing to resume";
     ASSERT_EQ(code, 130);
@@ -130,13 +138,6 @@ TEST(TwoFluidCollapse, InterruptedRunResumesToTheSameResult) {
             << i;
         EXPECT_NEAR(a.at("excess_pore_pressure_mean")[i], b.at("excess_pore_pressure_mean")[i], 1e-3) << i;
     }
-    EXPECT_NE(read_text(cut / "run.json").find("\"soil_substeps\": 0,"), std::string::npos);
-    const std::string whole_json = read_text(whole / "run.json"), cut_json = read_text(cut / "run.json");
-    auto count = [](const std::string& js, const std::string& key) {
-        const auto at = js.find("\"" + key + "\": ");
-        return at == std::string::npos ? -1L : std::stol(js.substr(at + key.size() + 4));
-    };
-    EXPECT_EQ(count(cut_json, "soil_steps"), count(whole_json, "soil_steps"));
-    EXPECT_GE(count(whole_json, "soil_steps"), 2 * count(whole_json, "steps"))
-        << "at Table I's E the soil sub-steps: " << whole_json;
+    EXPECT_EQ(count(read_text(cut / "run.json"), "soil_steps"), count(whole_json, "soil_steps"))
+        << "the resumed run took the same soil sub-steps";
 }

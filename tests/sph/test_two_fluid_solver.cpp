@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <memory>
 #include <omp.h>
+#include <optional>
 #include <tuple>
 
 using namespace granval;
@@ -298,7 +299,8 @@ TEST(TwoFluidSolver, StiffSoilSubStepsInsideTheWatersStep) {
     ASSERT_LT(0.5 * tau, water_dt);
     ASSERT_GT(0.5 * tau, soil_dt);
     EXPECT_LE(slow.step(1.0), 0.5 * tau * (1 + 1e-12));
-    EXPECT_GT(slow.last_dt(), soil_dt);
+    EXPECT_GE(slow.last_dt(), std::floor(0.5 * tau / soil_dt) * soil_dt * (1 - 1e-12))
+        << "s: the cap itself, or the longest whole number of the soil's steps within it";
 
     EXPECT_NE(error_of({"sph.soil_substeps=-1"}).find("sph.soil_substeps"), std::string::npos);
 }
@@ -309,7 +311,8 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     // 0.2), (b) sub-stepped, the soil in 4 sub-steps of 2 us (CFL 0.05) inside each water step of 8 us, so
     // the soil's step is 4x shorter. The soft pore water (c0 = 30 m/s) makes (b)'s water step as long as
     // (a)'s. The sub-steps must not move the grains otherwise than (a) does: measured, no grain differs by
-    // more than 2 um, 0.1 % of the largest displacement (1.8 mm). What the grains' displacements do depend on
+    // more than 2 um, 0.1 % of the largest displacement (1.8 mm), and the means by 0.02-0.03 % (at 0.1 s;
+    // the test allows 1 % and 0.3 %). What the grains' displacements do depend on
     // is the water's step itself, to first order (docs/models.md "Soil sub-steps": at 0.1 s the mean one
     // grows by 1.2 % from a lockstep of 2 us to one of 8 us, and by 4.5 % more with 4 sub-steps in 32 us).
     const std::vector<std::string> common{"fluid.sound_speed=30", "gate.removal=\"instant\"",
@@ -317,8 +320,12 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
                                           "soil.initial_solid_fraction=0.55"};
     // One thread: the small sets' pair loops would run in parallel (above kParallelPairThreshold) and, beside
     // other tests on a 2-core machine, spend the run in their barriers (335 s instead of 20 s in CI).
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
+    struct OneThread {
+        int before = omp_get_max_threads();
+        OneThread() { omp_set_num_threads(1); }
+        ~OneThread() { omp_set_num_threads(before); }
+    };
+    std::optional<OneThread> one_thread(std::in_place);
     constexpr double kEnd = 0.07;
     auto run = [&](const std::vector<std::string>& more) {
         std::vector<std::string> sets = common;
@@ -335,7 +342,7 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     };
     const auto [lock, n_lock, dt_lock] = run({"sph.soil_substeps=1"});
     const auto [sub, n_sub, dt_sub] = run({"sph.cfl=0.05"});
-    omp_set_num_threads(threads);
+    one_thread.reset();
     EXPECT_EQ(n_lock, 1);
     EXPECT_EQ(n_sub, 4);
     EXPECT_NEAR(dt_sub, dt_lock, 0.05 * dt_lock) << "s: the same water step";

@@ -13,11 +13,13 @@
 //
 // Soil sub-steps (sph.soil_substeps, docs/models.md). The skeleton is far stiffer than the pore water: at
 // Table I's E its P-wave speed is 383 m/s against the water's c0 = 120 m/s, so its CFL limit is 3.2x shorter.
-// The water takes its own step and the soil the fewest sub-steps that keep each within the soil's limit
-// (n = 3 or 4 at E = 150 MPa), which halves the wall time of a simulated second. The first n - 1 sub-steps
-// feel the buoyancy of the water's last pressure field (it changes on the pore-pressure diffusion time, 4 ms,
-// against a step of 2.5 us), the drag acts once per water step, and the water's step is held below half the
-// drag's relaxation time unless the soil's own limit is longer (the split drag then errs by < 2 %).
+// The water takes its own step (or a little less) and the soil n sub-steps, each within the soil's limit at
+// the start of the step: n = floor or ceil of the ratio of the limits, whichever costs less
+// (soil_substeps_for; 3 at E = 150 MPa and dx = 1.25 or 5 mm), which halves the wall time of a simulated
+// second. The first n - 1 sub-steps feel the buoyancy of the water's last pressure field (it changes on the
+// pore-pressure diffusion time, 4 ms, against a step of 2.5 us), the drag acts once per water step, and the
+// water's step is held below half the drag's relaxation time at the initial packing unless the soil's own
+// limit is longer (the split drag then errs by at most 2.1 % on the drainage velocity; docs/models.md).
 //
 // Volume fractions. Water and soil particles both carry APPARENT (partial) densities rho = phi rho~, so each
 // particle's volume m / rho is the mixture volume it stands for (dx^2 at the start, in and outside the
@@ -179,7 +181,7 @@ public:
         Real target = std::min(water_stable_dt(), max_dt);
         // Sub-steps never stretch the water's step past half the drag's relaxation time (unless the soil's
         // own limit is longer): the split drag's error on the drainage velocity, (x/2) coth(x/2) - 1 ~ x^2 /
-        // 12 for x = dt / tau, stays below 2 % (header comment).
+        // 12 for x = dt / tau, stays at or below 2.1 % (header comment).
         if (case_.soil_substeps != 1)
             target =
                 std::min(target, std::max(soil_dt, static_cast<Real>(kSubstepDragFraction) * drag_time_));
