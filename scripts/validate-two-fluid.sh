@@ -3,8 +3,9 @@
 # glycerine cases, the column at rest, K3 = 0 and a lower k, at a coarse resolution, then one summary table.
 #   scripts/validate-two-fluid.sh [OUT_DIR] [DX] [E]      (defaults: /tmp/granval-two-fluid, 0.005 m, the case
 #                                                          files' E, Table I's 150 MPa)
-# Two runs at a time, one thread each; about 2.5 h in all on 2 cores at the defaults (E = 15e6: 50 min, but a
-# 3.2x smaller numerical dissipation alpha c h than Table I's, docs/validation.md). A run whose
+# Two runs at a time, one thread each; about 40 min in all on 2 cores at the defaults since the soil sub-steps
+# (session 15; 80 min in lockstep). E = 15e6 is no faster now and has a 3.2x smaller numerical dissipation
+# alpha c h than Table I's (docs/validation.md). A run whose
 # OUT_DIR/NAME/run.json exists is not repeated (delete that folder to rerun it).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
