@@ -1,7 +1,8 @@
 #pragma once
 // Adaptive time step of explicit WCSPH: the smallest of the acoustic CFL, viscous diffusion and body-force
 // limits. Monaghan (1992), Annu. Rev. Astron. Astrophys. 30, 543; Morris, Fox & Zhu (1997), J. Comput.
-// Phys. 136, 214, Eqs. (28)-(29).
+// Phys. 136, 214, Eqs. (28)-(29). And the sub-steps of a stiff phase inside a soft one's step (the soil
+// inside the pore water's, two_fluid_solver.hpp; docs/models.md "Soil sub-steps").
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,5 +28,33 @@ struct TimeStepCriteria {
                 max_acceleration > Real(0) ? force * std::sqrt(h / max_acceleration) : inf};
     }
 };
+
+/// A step of a soft phase holding n sub-steps of dt / n of a stiff one.
+template <class Real>
+struct SubstepPlan {
+    int n;   ///< sub-steps of the stiff phase, >= 1
+    Real dt; ///< the soft phase's step, <= the target and <= n times the stiff phase's limit
+};
+
+/// The sub-steps of a stiff phase (limit stiff_dt, stiff_count particles whose step costs stiff_cost times a
+/// soft one's per particle) inside a soft phase's step of at most target (soft_count particles): 1 when the
+/// stiff limit is the longer; else floor(target / stiff_dt) (a step a little shorter than target) or one more
+/// (the full target), whichever costs less per simulated second; at most cap. It depends on the state only
+/// through the limits, so a run's steps are reproducible.
+template <class Real>
+[[nodiscard]] SubstepPlan<Real> plan_substeps(Real target, Real stiff_dt, int cap, double soft_count,
+                                              double stiff_count, double stiff_cost) {
+    if (!(stiff_dt > Real(0)) || !(target > stiff_dt)) return {1, std::min(target, stiff_dt)};
+    const double ratio = static_cast<double>(target) / static_cast<double>(stiff_dt);
+    int n = cap;
+    if (ratio < cap) {
+        const int fewer = static_cast<int>(std::floor(ratio)); // >= 1, < cap
+        const double stiff = stiff_cost * stiff_count;
+        const double cost_fewer = (soft_count + fewer * stiff) / (fewer * static_cast<double>(stiff_dt));
+        const double cost_more = (soft_count + (fewer + 1) * stiff) / static_cast<double>(target);
+        n = cost_fewer <= cost_more ? fewer : fewer + 1;
+    }
+    return {n, std::min(target, static_cast<Real>(n) * stiff_dt)};
+}
 
 } // namespace granval::sph

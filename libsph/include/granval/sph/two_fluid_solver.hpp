@@ -14,9 +14,9 @@
 // Soil sub-steps (sph.soil_substeps, docs/models.md). The skeleton is far stiffer than the pore water: at
 // Table I's E its P-wave speed is 383 m/s against the water's c0 = 120 m/s, so its CFL limit is 3.2x shorter.
 // The water takes its own step (or a little less) and the soil n sub-steps, each within the soil's limit at
-// the start of the step: n = floor or ceil of the ratio of the limits, whichever costs less
-// (soil_substeps_for; 3 at E = 150 MPa and dx = 1.25 or 5 mm), which halves the wall time of a simulated
-// second. The first n - 1 sub-steps feel the buoyancy of the water's last pressure field (it changes on the
+// the start of the step: n = floor or ceil of the ratio of the limits, whichever costs less (plan_substeps,
+// time_step.hpp; 3 at E = 150 MPa and dx = 1.25 or 5 mm), which halves the wall time of a simulated second.
+// The first n - 1 sub-steps feel the buoyancy of the water's last pressure field (it changes on the
 // pore-pressure diffusion time, 4 ms, against a step of 2.5 us), the drag acts once per water step, and the
 // water's step is held below half the drag's relaxation time at the initial packing unless the soil's own
 // limit is longer (the split drag then errs by at most 2.1 % on the drainage velocity; docs/models.md).
@@ -178,15 +178,15 @@ public:
     /// the soil n sub-steps of dt / n inside it (sph.soil_substeps; header comment).
     Real step(Real max_dt) {
         const Real soil_dt = soil_.stable_dt();
-        Real target = std::min(water_stable_dt(), max_dt);
         // Sub-steps never stretch the water's step past half the drag's relaxation time (unless the soil's
         // own limit is longer): the split drag's error on the drainage velocity, (x/2) coth(x/2) - 1 ~ x^2 /
-        // 12 for x = dt / tau, stays at or below 2.1 % (header comment).
-        if (case_.soil_substeps != 1)
-            target =
-                std::min(target, std::max(soil_dt, static_cast<Real>(kSubstepDragFraction) * drag_time_));
-        const int n = soil_substeps_for(target, soil_dt);
-        const Real dt = std::min(target, static_cast<Real>(n) * soil_dt);
+        // 12 for x = dt / tau, stays at or below 2.1 % (header comment). In lockstep the cap cannot bind.
+        const Real target =
+            std::min({water_stable_dt(), max_dt,
+                      std::max(soil_dt, static_cast<Real>(kSubstepDragFraction) * drag_time_)});
+        const auto [n, dt] = plan_substeps(
+            target, soil_dt, case_.soil_substeps > 0 ? case_.soil_substeps : kMaxSoilSubsteps,
+            static_cast<double>(water_.size()), static_cast<double>(soil_.soil().size()), kSoilStepCost);
         const Real sub_dt = dt / static_cast<Real>(n);
         Integrator::kick(water_, Real(0.5) * dt);
         Integrator::drift_positions(water_, dt);
@@ -212,9 +212,6 @@ public:
         last_substeps_ = n;
         return dt;
     }
-
-    /// The step a lockstep solver would take: the soil's and the water's limits together, no drag limit.
-    [[nodiscard]] Real stable_dt() const { return std::min(soil_.stable_dt(), water_stable_dt()); }
 
     /// The water's acoustic, viscous and force limits.
     [[nodiscard]] Real water_stable_dt() const {
@@ -379,24 +376,6 @@ public:
     void drag_step(Real dt) { exchange_drag(dt); }
 
 private:
-    /// Soil sub-steps for a water step of at most target, the soil's limit being soil_dt: 1 when the soil's
-    /// limit is the longer; else floor(target / soil_dt) (a water step a little shorter than target) or one
-    /// more (the full target), whichever costs less per simulated second by the particle counts and
-    /// kSoilStepCost; at most sph.soil_substeps (0: kMaxSoilSubsteps). It depends on the state only through
-    /// the limits, so a run's steps are reproducible.
-    [[nodiscard]] int soil_substeps_for(Real target, Real soil_dt) const {
-        const int cap = case_.soil_substeps > 0 ? case_.soil_substeps : kMaxSoilSubsteps;
-        if (!(soil_dt > Real(0)) || !(target > soil_dt)) return 1;
-        const double ratio = static_cast<double>(target) / static_cast<double>(soil_dt);
-        if (ratio >= cap) return cap;
-        const int fewer = static_cast<int>(std::floor(ratio)); // >= 1, < cap
-        const double water = static_cast<double>(water_.size());
-        const double soil = kSoilStepCost * static_cast<double>(soil_.soil().size());
-        const double cost_fewer = (water + fewer * soil) / (fewer * static_cast<double>(soil_dt));
-        const double cost_more = (water + (fewer + 1) * soil) / static_cast<double>(target);
-        return cost_fewer <= cost_more ? fewer : fewer + 1;
-    }
-
     void update_forces() {
         mixture_fractions();
         intrinsic_state();
