@@ -1,9 +1,10 @@
 // The integrator on ODEs with known solutions: second order, and bounded (symplectic) for oscillations.
 #include "granval/sph/integrator.hpp"
 
-#include <gtest/gtest.h>
-
+#include <array>
 #include <cmath>
+#include <gtest/gtest.h>
+#include <vector>
 
 using namespace granval::sph;
 using Int = KickDriftKick<2, double>;
@@ -63,4 +64,90 @@ TEST(KickDriftKick, AcousticModeStaysBoundedOverLongRunsNearTheStabilityLimit) {
     const auto [err, max_energy] = acoustic_mode(1.0, 1.8, 3.6e4);
     (void)err;
     EXPECT_LT(max_energy, 10.0);
+}
+
+namespace {
+// A position-dependent density rate, as the continuity equation's grad W makes it: x'' = -w^2 x, rho' = x^2.
+// Solution from x = 1, v = 0: rho = t/2 + sin(2 w t) / (4 w). The rate taken at the drift's end point x_{n+1}
+// (the rectangle rule) or at its midpoint x_{n+1} - dt/2 v_{n+1/2} (ShiftedField, as WaterSolver does).
+double position_dependent_rate_error(bool midpoint, double dt, double t_end) {
+    const double w = 2.0;
+    ParticleSet<2, double> s;
+    s.add(Vec<2, double>{{1.0, 0.0}}, 0.0, 1.0, 0);
+    s.a[0][0] = -w * w * s.x[0][0];
+    std::array<std::vector<double>, 2> scratch;
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int n = 0; n < steps; ++n) {
+        Int::kick(s, 0.5 * dt);
+        Int::drift_positions(s, dt);
+        {
+            const ShiftedField x(s.x, s.v, midpoint ? -0.5 * dt : 0.0, scratch);
+            s.drho[0] = s.x[0][0] * s.x[0][0];
+        }
+        Int::drift_density(s, dt);
+        s.a[0][0] = -w * w * s.x[0][0];
+        Int::kick(s, 0.5 * dt);
+    }
+    return std::abs(s.rho[0] - (t_end / 2.0 + std::sin(2.0 * w * t_end) / (4.0 * w)));
+}
+
+// A damped oscillator, as the viscous terms make the acceleration depend on v: x'' = -w^2 x - c x'. The
+// acceleration takes v_{n+1/2} or the prediction v_{n+1/2} + dt/2 a_n (ShiftedField, as WaterSolver does).
+double damped_oscillator_error(bool predicted, double dt, double t_end) {
+    const double w = 2.0, c = 0.5;
+    ParticleSet<2, double> s;
+    s.add(Vec<2, double>{{1.0, 0.0}}, 1.0, 1.0, 0);
+    s.a[0][0] = -w * w * s.x[0][0];
+    std::array<std::vector<double>, 2> scratch;
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int n = 0; n < steps; ++n) {
+        Int::kick(s, 0.5 * dt);
+        Int::drift_positions(s, dt);
+        {
+            const ShiftedField v(s.v, s.a, predicted ? 0.5 * dt : 0.0, scratch);
+            const double a = -w * w * s.x[0][0] - c * s.v[0][0];
+            s.a[0][0] = a; // written inside the scope: the swap restores v, not a
+        }
+        Int::kick(s, 0.5 * dt);
+    }
+    const double wd = std::sqrt(w * w - c * c / 4.0);
+    const double exact =
+        std::exp(-c * t_end / 2.0) * (std::cos(wd * t_end) + c / (2.0 * wd) * std::sin(wd * t_end));
+    return std::abs(s.x[0][0] - exact);
+}
+} // namespace
+
+TEST(ShiftedField, HoldsTheShiftedValuesWhileAliveAndRestoresThem) {
+    std::vector<double> rho{1.0, 2.0}, drho{10.0, -10.0}, scratch;
+    std::array<std::vector<double>, 2> x{{{0.0, 1.0}, {2.0, 3.0}}}, v{{{1.0, 1.0}, {-2.0, 4.0}}}, vscratch;
+    {
+        const ShiftedField r(rho, drho, 0.1, scratch);
+        const ShiftedField p(x, v, -0.5, vscratch);
+        EXPECT_DOUBLE_EQ(rho[0], 2.0);
+        EXPECT_DOUBLE_EQ(rho[1], 1.0);
+        EXPECT_DOUBLE_EQ(x[0][1], 0.5);
+        EXPECT_DOUBLE_EQ(x[1][0], 3.0);
+        EXPECT_DOUBLE_EQ(x[1][1], 1.0);
+    }
+    EXPECT_EQ(rho, (std::vector<double>{1.0, 2.0}));
+    EXPECT_EQ(x[0], (std::vector<double>{0.0, 1.0}));
+    EXPECT_EQ(x[1], (std::vector<double>{2.0, 3.0}));
+}
+
+TEST(KickDriftKick, PositionDependentDensityRateIsSecondOrderOnlyAtTheDriftsMidpoint) {
+    const double end1 = position_dependent_rate_error(false, 0.01, 5.0);
+    const double end2 = position_dependent_rate_error(false, 0.005, 5.0);
+    const double mid1 = position_dependent_rate_error(true, 0.01, 5.0);
+    const double mid2 = position_dependent_rate_error(true, 0.005, 5.0);
+    EXPECT_NEAR(std::log2(end1 / end2), 1.0, 0.1) << end1 << " " << end2;
+    EXPECT_NEAR(std::log2(mid1 / mid2), 2.0, 0.1) << mid1 << " " << mid2;
+}
+
+TEST(KickDriftKick, VelocityDependentForceIsSecondOrderOnlyOnThePredictedVelocity) {
+    const double half1 = damped_oscillator_error(false, 0.01, 5.0);
+    const double half2 = damped_oscillator_error(false, 0.005, 5.0);
+    const double pred1 = damped_oscillator_error(true, 0.01, 5.0);
+    const double pred2 = damped_oscillator_error(true, 0.005, 5.0);
+    EXPECT_NEAR(std::log2(half1 / half2), 1.0, 0.1) << half1 << " " << half2;
+    EXPECT_NEAR(std::log2(pred1 / pred2), 2.0, 0.1) << pred1 << " " << pred2;
 }

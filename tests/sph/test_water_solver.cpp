@@ -2,7 +2,11 @@
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/water_solver.hpp"
 
+#include <array>
+#include <cmath>
 #include <gtest/gtest.h>
+#include <iostream>
+#include <vector>
 
 using namespace granval;
 using namespace granval::sph;
@@ -63,4 +67,40 @@ TEST(WaterSolver, FloatAndDoubleAgreeOnAShortDamBreak) {
     };
     EXPECT_GT(front(d), 0.06); // it moved
     EXPECT_NEAR(front(f), front(d), 0.1 * 0.0025);
+}
+
+TEST(WaterSolver, DamBreakIsSecondOrderInTime) {
+    // The same dam break at Courant numbers 0.2, 0.1 and 0.05 against 0.025: the positions at t = 0.02 s
+    // differ from the finest run's by e(C) ~ C^p. First order (the density rate at the drift's end point, or
+    // the viscous terms on v_{n+1/2}; integrator.hpp) gives e(0.2) / e(0.1) = 7/3 and e(0.1) / e(0.05) = 3,
+    // second order 63/15 = 4.2 and 5.
+    const std::string toml =
+        "[tank]\nlength = 0.3\nheight = 0.15\n[water]\ncolumn_length = 0.05\ncolumn_height = 0.1\n"
+        "[sph]\ndx = 0.005\n[time]\nend = 0.02\n";
+    const double end = 0.02;
+    auto positions = [&](double cfl) {
+        CaseSpec spec = resolve_case(config::parse(case_schema(), toml, "db"));
+        spec.cfl = cfl;
+        WaterSolver<2, double, WendlandC2<2, double>> s(spec);
+        s.initialise();
+        while (s.time() < end - 1e-12)
+            s.step(end - s.time());
+        const auto& f = s.fluid();
+        std::vector<std::array<double, 2>> x(f.size());
+        for (std::size_t i = 0; i < f.size(); ++i)
+            x[static_cast<std::size_t>(f.id[i])] = {f.x[0][i], f.x[1][i]};
+        return x;
+    };
+    const auto ref = positions(0.025);
+    auto rms = [&](const std::vector<std::array<double, 2>>& x) {
+        double sum = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i)
+            sum += std::pow(x[i][0] - ref[i][0], 2) + std::pow(x[i][1] - ref[i][1], 2);
+        return std::sqrt(sum / static_cast<double>(x.size()));
+    };
+    const double e1 = rms(positions(0.2)), e2 = rms(positions(0.1)), e3 = rms(positions(0.05));
+    EXPECT_GT(e1, 0.0);
+    std::cout << "e = " << e1 << ", " << e2 << ", " << e3 << " m\n";
+    EXPECT_GT(e1 / e2, 3.5) << "e = " << e1 << ", " << e2 << ", " << e3 << " m";
+    EXPECT_GT(e2 / e3, 4.0) << "e = " << e1 << ", " << e2 << ", " << e3 << " m";
 }

@@ -1,9 +1,9 @@
 #pragma once
 // Checkpoints for interruption and resume: the full integrator state of the particle sets (x, v, a, rho,
-// m, id at step n, so the kick-drift-kick continues exactly), named per-particle state arrays of the solver
-// (the soil's stress, plastic strain, solid fraction, ...), the output bookkeeping and the in-memory time
-// series. The resolved case is stored with it; resuming under a different case is refused, except for the
-// keys that may change between sessions (time.end, output.checkpoint_interval, sph.threads).
+// drho, m, id at step n, so the kick-drift-kick continues exactly), named per-particle state arrays of the
+// solver (the soil's stress, plastic strain, solid fraction, ...), the output bookkeeping and the in-memory
+// time series. The resolved case is stored with it; resuming under a different case is refused, except for
+// the keys that may change between sessions (time.end, output.checkpoint_interval, sph.threads).
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
@@ -58,6 +58,7 @@ void write_set(hid_t f, const std::string& group, const ParticleSet<Dim, Real>& 
         h5::write_dataset(g, "a" + ax, s.a[d]);
     }
     h5::write_dataset(g, "rho", s.rho);
+    h5::write_dataset(g, "drho", s.drho); // the water's next midpoint density starts from it (integrator.hpp)
     h5::write_dataset(g, "m", s.m);
     h5::write_dataset(g, "id", s.id);
 }
@@ -69,6 +70,9 @@ ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::st
     s.name = name;
     const std::vector<double> rho = h5::read_dataset<double>(g, "rho");
     const std::vector<double> m = h5::read_dataset<double>(g, "m");
+    // drho: absent from the checkpoints of versions before the midpoint density (0: first order for one step)
+    const std::vector<double> drho =
+        h5::exists(g, "drho") ? h5::read_dataset<double>(g, "drho") : std::vector<double>(m.size(), 0.0);
     const std::vector<std::int64_t> id = h5::read_dataset<std::int64_t>(g, "id");
     std::array<std::vector<double>, Dim> x, v, a;
     for (int d = 0; d < Dim; ++d) {
@@ -81,6 +85,7 @@ ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::st
         Vec<Dim, Real> pos;
         for (int d = 0; d < Dim; ++d) pos[d] = static_cast<Real>(x[d][i]);
         s.add(pos, static_cast<Real>(rho[i]), static_cast<Real>(m[i]), id[i]);
+        s.drho[i] = static_cast<Real>(drho.at(i));
         for (int d = 0; d < Dim; ++d) {
             s.v[d][i] = static_cast<Real>(v[d][i]);
             s.a[d][i] = static_cast<Real>(a[d][i]);

@@ -2,18 +2,34 @@
 // Stormer-Verlet (kick-drift-kick) for WCSPH, with the density drifted like the positions:
 //   v_{n+1/2} = v_n + dt/2 a_n
 //   x_{n+1}   = x_n + dt v_{n+1/2}
-//   rho_{n+1} = rho_n + dt drho(x_{n+1}, v_{n+1/2})
-//   v_{n+1}   = v_{n+1/2} + dt/2 a(x_{n+1}, rho_{n+1})
+//   rho_{n+1} = rho_n + dt drho(x_{n+1/2}, rho_{n+1/2}, v_{n+1/2})      (the drift's midpoint, see below)
+//   v_{n+1}   = v_{n+1/2} + dt/2 a(x_{n+1}, rho_{n+1}, v*_{n+1}),  v*_{n+1} = v_{n+1/2} + dt/2 a_n
 // The acoustic subsystem (rho driven by v, v driven by p(rho)) is then integrated symplectically and is
 // neutrally stable for omega dt < 2. Kicking rho together with v (or Heun/midpoint predictor-correctors)
 // amplifies every acoustic mode each step (|G| > 1) and relies on artificial dissipation to survive.
 // Leimkuhler & Reich (2004), Simulating Hamiltonian Dynamics, Sec. 2.3; for SPH Monaghan (2005), Rep.
 // Prog. Phys. 68, 1703, Sec. 8.
+//
+// Second order needs two evaluation points that the plain scheme gets wrong, each by O(dt) (measured on the
+// dam break, docs/validation.md "Order in time"):
+//   - drho depends on the positions (through grad W) and on rho (the delta-SPH diffusion, the volumes). With
+//     v frozen over the drift, rho_{n+1} - rho_n is the integral of drho along the straight path from x_n to
+//     x_{n+1}; taking drho at the end point x_{n+1} is a rectangle rule, first order. The midpoint rule is
+//     second order: x_{n+1/2} = x_{n+1} - dt/2 v_{n+1/2}, and rho_{n+1/2} = rho_n + dt/2 drho_{n-1/2} from
+//     the last step's rate (an O(dt) estimate is enough at the midpoint). One continuity pass, as before,
+//     with the cell list of x_{n+1}: a pair that is within the support at x_{n+1/2} but in non-adjacent cells
+//     at x_{n+1} sits at q = 2 - O(v dt / h), where W and grad W vanish to that order cubed.
+//   - the viscous terms (artificial and laminar viscosity, the walls' ghost velocities) depend on v, and a
+//     takes v_{n+1/2} where the end of the step has v_{n+1}: first order again. They see the prediction
+//     v*_{n+1}, within O(dt^2) of v_{n+1}; the pressure term does not depend on v.
+// ShiftedField below evaluates a rate at such a shifted state without touching the rate loops.
 #include "granval/sph/particles.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <utility>
+#include <vector>
 
 namespace granval::sph {
 
@@ -54,6 +70,45 @@ struct KickDriftKick {
         for (std::size_t i = 0; i < n; ++i)
             rho[i] += dt * drho[i];
     }
+};
+
+/// While alive, `field` holds field + c * rate (element by element) and its old values wait in `scratch`; the
+/// destructor swaps them back. The rate loops, which read the particle set's arrays, then evaluate at the
+/// shifted state (the midpoint of a drift, a predicted velocity; header comment) at the cost of one pass over
+/// the particles. Field is a scalar field (std::vector) or a vector field (std::array of them, one per
+/// component); `field` and `rate` must have the same length and order.
+template <class Field>
+class ShiftedField {
+public:
+    template <class Real>
+    ShiftedField(Field& field, const Field& rate, Real c, Field& scratch) : field_(field), scratch_(scratch) {
+        if constexpr (requires { field.data()[0] + Real(0); })
+            shift(field, rate, c, scratch);
+        else
+            for (std::size_t d = 0; d < field.size(); ++d)
+                shift(field[d], rate[d], c, scratch[d]);
+        std::swap(field_, scratch_);
+    }
+    ~ShiftedField() { std::swap(field_, scratch_); }
+    ShiftedField(const ShiftedField&) = delete;
+    ShiftedField& operator=(const ShiftedField&) = delete;
+
+private:
+    template <class Real>
+    static void shift(const std::vector<Real>& field, const std::vector<Real>& rate, Real c,
+                      std::vector<Real>& out) {
+        const std::size_t n = field.size();
+        out.resize(n);
+        const Real* f = field.data();
+        const Real* r = rate.data();
+        Real* o = out.data();
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+        for (std::size_t i = 0; i < n; ++i)
+            o[i] = f[i] + c * r[i];
+    }
+
+    Field& field_;
+    Field& scratch_;
 };
 
 /// Damped settling (dynamic relaxation) from t = -duration to t = 0: `step(max_dt)` advances the solver (and

@@ -1,8 +1,9 @@
 #pragma once
 // The WCSPH solver for water in a tank, one time step read as the algorithm:
 //   time step -> half kick -> drift positions -> neighbours (one cell list, reorders the fluid) ->
-//   continuity -> drift density -> equation of state -> wall pressure and ghost velocity -> acceleration ->
-//   half kick.
+//   continuity at the drift's midpoint -> drift density -> equation of state -> wall pressure and ghost
+//   velocity -> acceleration (viscous terms on the predicted velocity) -> half kick.
+// Second order in time (integrator.hpp).
 // Physics lives in the model headers; this class only orders them.
 #include "granval/sph/case.hpp"
 #include "granval/sph/integrator.hpp"
@@ -13,8 +14,10 @@
 #include "granval/sph/wcsph.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 namespace granval::sph {
 
@@ -72,10 +75,20 @@ public:
         Integrator::kick(fluid_, Real(0.5) * dt);
         Integrator::drift_positions(fluid_, dt);
         fluid_cells_.build(grid_, fluid_);
-        fluid_q_.update(fluid_);
-        compute_density_rate(kernel_, params_, gravity_, fluid_, fluid_q_, fluid_cells_, wall_, wall_cells_);
+        {
+            // Continuity at the drift's midpoint: x_{n+1} - dt/2 v_{n+1/2}, rho_n + dt/2 drho_{n-1/2}.
+            const ShiftedField x(fluid_.x, fluid_.v, Real(-0.5) * dt, vector_scratch_);
+            const ShiftedField rho(fluid_.rho, fluid_.drho, Real(0.5) * dt, scalar_scratch_);
+            fluid_q_.update(fluid_);
+            compute_density_rate(kernel_, params_, gravity_, fluid_, fluid_q_, fluid_cells_, wall_,
+                                 wall_cells_);
+        }
         Integrator::drift_density(fluid_, dt);
-        update_forces();
+        {
+            // The viscous terms on the predicted v_{n+1/2} + dt/2 a_n.
+            const ShiftedField v(fluid_.v, fluid_.a, Real(0.5) * dt, vector_scratch_);
+            update_forces();
+        }
         Integrator::kick(fluid_, Real(0.5) * dt);
         time_ += static_cast<double>(dt);
         ++steps_;
@@ -145,6 +158,8 @@ private:
     WallState<Dim, Real> wall_state_;
     PairQuotients<Real> fluid_q_, wall_q_;
     CellList<Dim, Real> fluid_cells_, wall_cells_;
+    std::array<std::vector<Real>, Dim> vector_scratch_; ///< ShiftedField's storage
+    std::vector<Real> scalar_scratch_;
     double time_ = 0.0;
     long steps_ = 0;
     Real last_dt_ = 0;
