@@ -155,8 +155,14 @@ const config::Schema& case_schema() {
                .doc = "smoothing length over particle spacing, h/dx (support radius 2h); below 2 the Wendland C2 square lattice "
                       "rearranges under hydrostatic load (docs/validation.md)", .default_value = 2.0,
                .min = 1.0, .max = 2.5});
-        s.add({.key = "sph.density_diffusion", .kind = Kind::Real, .unit = "-",
-               .doc = "delta of the delta-SPH density diffusion (0 = off)", .default_value = 0.1, .min = 0.0, .max = 1.0});
+        s.add({.key = "sph.density_diffusion",
+               .kind = Kind::Real,
+               .unit = "-",
+               .doc = "delta of the delta-SPH density diffusion (0 = off); water cases above 0.4 step below "
+                      "0.1 h / (delta c0), its stability limit in the second-order step (time_step.hpp)",
+               .default_value = 0.1,
+               .min = 0.0,
+               .max = 1.0});
         s.add({.key = "sph.artificial_viscosity", .kind = Kind::Real, .unit = "-",
                .doc = "alpha of Monaghan's artificial viscosity", .default_value = 0.01, .min = 0.0, .max = 1.0});
         s.add({.key = "sph.wall_repulsion", .kind = Kind::Real, .unit = "-",

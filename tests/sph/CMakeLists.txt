@@ -8,7 +8,8 @@ granval_unit_test(test_sph
   test_water_solver.cpp
   test_soil_solver.cpp
   test_two_fluid_solver.cpp
-  test_pair_loops.cpp)
+  test_pair_loops.cpp
+  test_checkpoint.cpp)
 target_link_libraries(test_sph PRIVATE granval::sph)
 target_compile_definitions(test_sph PRIVATE GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -117,6 +117,44 @@ double damped_oscillator_error(bool predicted, double dt, double t_end) {
 }
 } // namespace
 
+namespace {
+// A rate that depends on rho as well, as the delta-SPH diffusion makes it: x'' = -w^2 x, rho' = x^2 - rho,
+// against a run of 64 times smaller steps. The midpoint takes x_{n+1} - dt/2 v_{n+1/2} and, or not,
+// rho_n + dt/2 drho_{n-1/2} (WaterSolver's midpoint density).
+double density_dependent_rate(bool shift_rho, double dt, double t_end) {
+    const double w = 2.0;
+    ParticleSet<2, double> s;
+    s.add(Vec<2, double>{{1.0, 0.0}}, 0.0, 1.0, 0);
+    s.a[0][0] = -w * w * s.x[0][0];
+    std::array<std::vector<double>, 2> scratch;
+    std::vector<double> rho_scratch;
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int n = 0; n < steps; ++n) {
+        Int::kick(s, 0.5 * dt);
+        Int::drift_positions(s, dt);
+        {
+            const ShiftedField x(s.x, s.v, -0.5 * dt, scratch);
+            const ShiftedField rho(s.rho, s.drho, shift_rho ? 0.5 * dt : 0.0, rho_scratch);
+            s.drho[0] = s.x[0][0] * s.x[0][0] - s.rho[0];
+        }
+        Int::drift_density(s, dt);
+        s.a[0][0] = -w * w * s.x[0][0];
+        Int::kick(s, 0.5 * dt);
+    }
+    return s.rho[0];
+}
+} // namespace
+
+TEST(KickDriftKick, DensityDependentRateIsSecondOrderOnlyWithTheMidpointDensity) {
+    const double ref = density_dependent_rate(true, 0.01 / 64.0, 5.0);
+    const double with1 = std::abs(density_dependent_rate(true, 0.01, 5.0) - ref);
+    const double with2 = std::abs(density_dependent_rate(true, 0.005, 5.0) - ref);
+    const double without1 = std::abs(density_dependent_rate(false, 0.01, 5.0) - ref);
+    const double without2 = std::abs(density_dependent_rate(false, 0.005, 5.0) - ref);
+    EXPECT_NEAR(std::log2(without1 / without2), 1.0, 0.15) << without1 << " " << without2;
+    EXPECT_NEAR(std::log2(with1 / with2), 2.0, 0.15) << with1 << " " << with2;
+}
+
 TEST(ShiftedField, HoldsTheShiftedValuesWhileAliveAndRestoresThem) {
     std::vector<double> rho{1.0, 2.0}, drho{10.0, -10.0}, scratch;
     std::array<std::vector<double>, 2> x{{{0.0, 1.0}, {2.0, 3.0}}}, v{{{1.0, 1.0}, {-2.0, 4.0}}}, vscratch;

@@ -73,6 +73,9 @@ ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::st
     // drho: absent from the checkpoints of versions before the midpoint density (0: first order for one step)
     const std::vector<double> drho =
         h5::exists(g, "drho") ? h5::read_dataset<double>(g, "drho") : std::vector<double>(m.size(), 0.0);
+    if (drho.size() != m.size())
+        throw Error("checkpoint group '" + group + "': drho has " + std::to_string(drho.size()) +
+                    " values, expected " + std::to_string(m.size()) + " (one per particle)");
     const std::vector<std::int64_t> id = h5::read_dataset<std::int64_t>(g, "id");
     std::array<std::vector<double>, Dim> x, v, a;
     for (int d = 0; d < Dim; ++d) {
@@ -85,7 +88,7 @@ ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::st
         Vec<Dim, Real> pos;
         for (int d = 0; d < Dim; ++d) pos[d] = static_cast<Real>(x[d][i]);
         s.add(pos, static_cast<Real>(rho[i]), static_cast<Real>(m[i]), id[i]);
-        s.drho[i] = static_cast<Real>(drho.at(i));
+        s.drho[i] = static_cast<Real>(drho[i]);
         for (int d = 0; d < Dim; ++d) {
             s.v[d][i] = static_cast<Real>(v[d][i]);
             s.a[d][i] = static_cast<Real>(a[d][i]);

@@ -10,22 +10,29 @@
 // Leimkuhler & Reich (2004), Simulating Hamiltonian Dynamics, Sec. 2.3; for SPH Monaghan (2005), Rep.
 // Prog. Phys. 68, 1703, Sec. 8.
 //
-// Second order needs two evaluation points that the plain scheme gets wrong, each by O(dt) (measured on the
-// dam break, docs/validation.md "Order in time"):
-//   - drho depends on the positions (through grad W) and on rho (the delta-SPH diffusion, the volumes). With
-//     v frozen over the drift, rho_{n+1} - rho_n is the integral of drho along the straight path from x_n to
+// WaterSolver evaluates two terms at other points than the plain scheme, each of which made it first order
+// (measured on the dam break, docs/validation.md "Order in time"); SoilSolver and TwoFluidSolver do not, and
+// stay first order (the same section):
+//   - drho depends on the positions (through grad W) and, through the delta-SPH diffusion, on rho. With v
+//     frozen over the drift, rho_{n+1} - rho_n is the integral of drho along the straight path from x_n to
 //     x_{n+1}; taking drho at the end point x_{n+1} is a rectangle rule, first order. The midpoint rule is
 //     second order: x_{n+1/2} = x_{n+1} - dt/2 v_{n+1/2}, and rho_{n+1/2} = rho_n + dt/2 drho_{n-1/2} from
-//     the last step's rate (an O(dt) estimate is enough at the midpoint). One continuity pass, as before,
-//     with the cell list of x_{n+1}: a pair that is within the support at x_{n+1/2} but in non-adjacent cells
-//     at x_{n+1} sits at q = 2 - O(v dt / h), where W and grad W vanish to that order cubed.
+//     the last step's rate (within O(dt^2) of rho at the midpoint, which is what second order needs). One
+//     continuity pass, as before, with the cell list of x_{n+1}: a pair within the support at x_{n+1/2} but
+//     in non-adjacent cells at x_{n+1} sits at q = 2 - O(v dt / h), where grad W vanishes to that order
+//     squared (cubic spline) or cubed (Wendland C2). The wall particles' masses are those of the last
+//     extrapolation (time n), an O(dt) lag on a field that varies by about 1 %. Extrapolating the diffusion's
+//     rate from the last step halves its stability range, as for any two-step explicit method: hence
+//     density_diffusion_limit (time_step.hpp).
 //   - the viscous terms (artificial and laminar viscosity, the walls' ghost velocities) depend on v, and a
 //     takes v_{n+1/2} where the end of the step has v_{n+1}: first order again. They see the prediction
-//     v*_{n+1}, within O(dt^2) of v_{n+1}; the pressure term does not depend on v.
+//     v*_{n+1}, within O(dt^2) of v_{n+1}; the pressure term does not depend on v. With the viscous limit
+//     binding (mu = 50-300 Pa s on the dam break) this is as stable as before.
 // ShiftedField below evaluates a rate at such a shifted state without touching the rate loops.
 #include "granval/sph/particles.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <initializer_list>
 #include <utility>
@@ -76,13 +83,16 @@ struct KickDriftKick {
 /// destructor swaps them back. The rate loops, which read the particle set's arrays, then evaluate at the
 /// shifted state (the midpoint of a drift, a predicted velocity; header comment) at the cost of one pass over
 /// the particles. Field is a scalar field (std::vector) or a vector field (std::array of them, one per
-/// component); `field` and `rate` must have the same length and order.
+/// component); `field` and `rate` must have the same length and order, and `scratch` must be no other live
+/// ShiftedField's. Nothing inside the scope may reorder or resize the set (a CellList::build would permute
+/// the shifted buffers and the destructor would bring back the unpermuted ones).
 template <class Field>
 class ShiftedField {
 public:
-    template <class Real>
-    ShiftedField(Field& field, const Field& rate, Real c, Field& scratch) : field_(field), scratch_(scratch) {
-        if constexpr (requires { field.data()[0] + Real(0); })
+    ShiftedField(Field& field, const Field& rate, double c, Field& scratch)
+        : field_(field), scratch_(scratch) {
+        assert(&field != &scratch && &rate != &scratch);
+        if constexpr (requires { field.data()[0] + 0.0; })
             shift(field, rate, c, scratch);
         else
             for (std::size_t d = 0; d < field.size(); ++d)
@@ -95,8 +105,10 @@ public:
 
 private:
     template <class Real>
-    static void shift(const std::vector<Real>& field, const std::vector<Real>& rate, Real c,
+    static void shift(const std::vector<Real>& field, const std::vector<Real>& rate, double scale,
                       std::vector<Real>& out) {
+        assert(rate.size() == field.size());
+        const Real c = static_cast<Real>(scale);
         const std::size_t n = field.size();
         out.resize(n);
         const Real* f = field.data();

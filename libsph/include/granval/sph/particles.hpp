@@ -23,7 +23,8 @@ template <int Dim, class Real>
 struct ParticleSet {
     std::string name;
     std::array<std::vector<Real>, Dim> x; ///< m, position
-    std::array<std::vector<Real>, Dim> v; ///< m/s, velocity (v_n between steps, v_{n+1/2} inside one)
+    std::array<std::vector<Real>, Dim> v; ///< m/s, velocity (v_n between steps, v_{n+1/2} inside one;
+                                          ///< WaterSolver's forces see a prediction of v_{n+1})
     std::array<std::vector<Real>, Dim> a; ///< m/s^2, acceleration
     std::vector<Real> rho;       ///< kg/m^3, density
     std::vector<Real> drho;      ///< kg/m^3/s, density rate

@@ -1,8 +1,9 @@
 #pragma once
 // Adaptive time step of explicit WCSPH: the smallest of the acoustic CFL, viscous diffusion and body-force
-// limits. Monaghan (1992), Annu. Rev. Astron. Astrophys. 30, 543; Morris, Fox & Zhu (1997), J. Comput.
-// Phys. 136, 214, Eqs. (28)-(29). And the sub-steps of a stiff phase inside a soft one's step (the soil
-// inside the pore water's, two_fluid_solver.hpp; docs/models.md "Soil sub-steps").
+// limits (and, for the water solver, that of its density diffusion). Monaghan (1992), Annu. Rev. Astron.
+// Astrophys. 30, 543; Morris, Fox & Zhu (1997), J. Comput. Phys. 136, 214, Eqs. (28)-(29). And the sub-steps
+// of a stiff phase inside a soft one's step (the soil inside the pore water's, two_fluid_solver.hpp;
+// docs/models.md "Soil sub-steps").
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,6 +29,19 @@ struct TimeStepCriteria {
                 max_acceleration > Real(0) ? force * std::sqrt(h / max_acceleration) : inf};
     }
 };
+
+/// The limit of the delta-SPH density diffusion in WaterSolver's second-order step, dt <= C h / (delta c0).
+/// The diffusion relaxes density differences at a rate of about delta c0 / h per particle spacing; the step's
+/// midpoint density rho_n + dt/2 drho_{n-1/2} extrapolates that rate from the last step, which, like any
+/// two-step explicit method, is stable over half the range of forward Euler. The dam break at a/dx = 20 went
+/// unstable at delta dt c0 / h = 0.175 and ran at 0.15 (delta = 0.7 and 0.6 at Courant number 0.25;
+/// docs/validation.md "Order in time"); C = 0.1 keeps 1.5x from it. At the default delta = 0.1 the limit is
+/// h / c0, four times the acoustic one, so it binds only for delta above 0.4.
+template <class Real>
+[[nodiscard]] Real density_diffusion_limit(Real h, Real sound_speed, Real delta) {
+    constexpr Real kCourant = Real(0.1);
+    return delta > Real(0) ? kCourant * h / (delta * sound_speed) : std::numeric_limits<Real>::infinity();
+}
 
 /// A step of a soft phase holding n sub-steps of dt / n of a stiff one.
 template <class Real>

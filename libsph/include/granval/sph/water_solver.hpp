@@ -62,7 +62,9 @@ private:
         wall_cells_.build(grid_, wall_);
         fluid_cells_.build(grid_, fluid_);
         // Pressure and the wall state (pressure, density, mass) follow from the restored positions and
-        // densities; the restored acceleration is kept, since it was evaluated with v_{n+1/2}.
+        // densities; the restored acceleration and density rate are kept, since they were evaluated with the
+        // step's predicted velocity and at its midpoint (integrator.hpp), which the restored state no longer
+        // holds.
         update_pressure(params_.eos, fluid_);
         extrapolate_wall_state(kernel_, params_.eos, gravity_, wall_condition_, wall_, wall_state_, fluid_, fluid_cells_);
         if (evaluate) accelerate();
@@ -105,12 +107,13 @@ public:
         time_ = 0.0;
     }
 
-    /// The largest step the CFL, viscous and force criteria allow at the current state.
+    /// The largest step the CFL, viscous, force and density-diffusion criteria allow at the current state.
     [[nodiscard]] Real stable_dt() const {
         const auto [vmax, amax] = max_speed_and_acceleration(fluid_);
         const auto lim = criteria_.limits(kernel_.h, params_.eos.sound_speed, vmax,
                                           params_.dynamic_viscosity / params_.eos.reference_density, amax);
-        return lim.min();
+        return std::min(lim.min(), density_diffusion_limit(kernel_.h, params_.eos.sound_speed,
+                                                           params_.density_diffusion));
     }
 
     /// First non-finite field of the fluid, as text naming the particle; empty when all are finite.
