@@ -67,28 +67,45 @@ TEST(KickDriftKick, AcousticModeStaysBoundedOverLongRunsNearTheStabilityLimit) {
 }
 
 namespace {
-// A position-dependent density rate, as the continuity equation's grad W makes it: x'' = -w^2 x, rho' = x^2.
-// Solution from x = 1, v = 0: rho = t/2 + sin(2 w t) / (4 w). The rate taken at the drift's end point x_{n+1}
-// (the rectangle rule) or at its midpoint x_{n+1} - dt/2 v_{n+1/2} (ShiftedField, as WaterSolver does).
-double position_dependent_rate_error(bool midpoint, double dt, double t_end) {
+// x'' = -w^2 x (w = 2) from x = 1, v = 0, with a density that follows rho' = rate(x, rho) from rho = 0,
+// advanced as WaterSolver does: the rate at the drift's end point x_{n+1}, or at its midpoint x_{n+1} - dt/2
+// v_{n+1/2} (shift_x), with rho_n or with rho_n + dt/2 drho_{n-1/2} (shift_rho; ShiftedField both). Returns
+// rho(t_end).
+template <class Rate>
+double drifted_density(bool shift_x, bool shift_rho, double dt, double t_end, Rate rate) {
     const double w = 2.0;
     ParticleSet<2, double> s;
     s.add(Vec<2, double>{{1.0, 0.0}}, 0.0, 1.0, 0);
     s.a[0][0] = -w * w * s.x[0][0];
     std::array<std::vector<double>, 2> scratch;
+    std::vector<double> rho_scratch;
     const int steps = static_cast<int>(std::lround(t_end / dt));
     for (int n = 0; n < steps; ++n) {
         Int::kick(s, 0.5 * dt);
         Int::drift_positions(s, dt);
         {
-            const ShiftedField x(s.x, s.v, midpoint ? -0.5 * dt : 0.0, scratch);
-            s.drho[0] = s.x[0][0] * s.x[0][0];
+            const ShiftedField x(s.x, s.v, shift_x ? -0.5 * dt : 0.0, scratch);
+            const ShiftedField rho(s.rho, s.drho, shift_rho ? 0.5 * dt : 0.0, rho_scratch);
+            s.drho[0] = rate(s.x[0][0], s.rho[0]);
         }
         Int::drift_density(s, dt);
         s.a[0][0] = -w * w * s.x[0][0];
         Int::kick(s, 0.5 * dt);
     }
-    return std::abs(s.rho[0] - (t_end / 2.0 + std::sin(2.0 * w * t_end) / (4.0 * w)));
+    return s.rho[0];
+}
+
+// A position-dependent rate, as the continuity equation's grad W makes it: rho' = x^2, so rho = t/2 +
+// sin(2 w t) / (4 w).
+double position_dependent_rate_error(bool midpoint, double dt, double t_end) {
+    const double rho = drifted_density(midpoint, false, dt, t_end, [](double x, double) { return x * x; });
+    return std::abs(rho - (t_end / 2.0 + std::sin(2.0 * 2.0 * t_end) / (4.0 * 2.0)));
+}
+
+// A rate that depends on rho as well, as the delta-SPH diffusion makes it: rho' = x^2 - rho, at the midpoint
+// x.
+double density_dependent_rate(bool shift_rho, double dt, double t_end) {
+    return drifted_density(true, shift_rho, dt, t_end, [](double x, double rho) { return x * x - rho; });
 }
 
 // A damped oscillator, as the viscous terms make the acceleration depend on v: x'' = -w^2 x - c x'. The
@@ -117,34 +134,7 @@ double damped_oscillator_error(bool predicted, double dt, double t_end) {
 }
 } // namespace
 
-namespace {
-// A rate that depends on rho as well, as the delta-SPH diffusion makes it: x'' = -w^2 x, rho' = x^2 - rho,
-// against a run of 64 times smaller steps. The midpoint takes x_{n+1} - dt/2 v_{n+1/2} and, or not,
-// rho_n + dt/2 drho_{n-1/2} (WaterSolver's midpoint density).
-double density_dependent_rate(bool shift_rho, double dt, double t_end) {
-    const double w = 2.0;
-    ParticleSet<2, double> s;
-    s.add(Vec<2, double>{{1.0, 0.0}}, 0.0, 1.0, 0);
-    s.a[0][0] = -w * w * s.x[0][0];
-    std::array<std::vector<double>, 2> scratch;
-    std::vector<double> rho_scratch;
-    const int steps = static_cast<int>(std::lround(t_end / dt));
-    for (int n = 0; n < steps; ++n) {
-        Int::kick(s, 0.5 * dt);
-        Int::drift_positions(s, dt);
-        {
-            const ShiftedField x(s.x, s.v, -0.5 * dt, scratch);
-            const ShiftedField rho(s.rho, s.drho, shift_rho ? 0.5 * dt : 0.0, rho_scratch);
-            s.drho[0] = s.x[0][0] * s.x[0][0] - s.rho[0];
-        }
-        Int::drift_density(s, dt);
-        s.a[0][0] = -w * w * s.x[0][0];
-        Int::kick(s, 0.5 * dt);
-    }
-    return s.rho[0];
-}
-} // namespace
-
+// Against a run of 64 times smaller steps.
 TEST(KickDriftKick, DensityDependentRateIsSecondOrderOnlyWithTheMidpointDensity) {
     const double ref = density_dependent_rate(true, 0.01 / 64.0, 5.0);
     const double with1 = std::abs(density_dependent_rate(true, 0.01, 5.0) - ref);
