@@ -71,6 +71,7 @@
 #include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/pairwise_drag.hpp"
+#include "granval/sph/pore_pressure.hpp"
 #include "granval/sph/pressure_fit.hpp"
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_solver.hpp"
@@ -84,14 +85,6 @@
 #include <vector>
 
 namespace granval::sph {
-
-/// Pore-pressure statistics of the water inside the granular mass (diagnostics).
-struct PorePressureSummary {
-    double excess_min = 0, excess_max = 0, excess_mean = 0; ///< Pa
-    double fluid_fraction_mean = 1;                         ///< -
-    double packing_median = 0; ///< median over the soil particles of the packing rho_k / rho~_s, -
-    std::size_t particles = 0;                              ///< water particles counted as inside
-};
 
 /// Most soil sub-steps per water step when sph.soil_substeps = 0 (automatic).
 inline constexpr int kMaxSoilSubsteps = 32;
@@ -231,65 +224,22 @@ public:
 
     /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that
     /// of clear water at rest at the same depth (MODEL.md sec. 1).
-    [[nodiscard]] Real excess_pressure(std::size_t i) const {
-        return water_.p[i] - clear_water_pressure(water_.x[1][i]);
-    }
+    [[nodiscard]] Real excess_pressure(std::size_t i) const { return clear_water().excess(water_, i); }
 
     /// rho~_0 g (water_level - y): the pressure of clear water at rest at height y (Pa).
-    [[nodiscard]] Real clear_water_pressure(Real y) const {
-        return eos_.reference_density * static_cast<Real>(case_.gravity) *
-               (static_cast<Real>(case_.water_level) - y);
-    }
+    [[nodiscard]] Real clear_water_pressure(Real y) const { return clear_water().pressure(y); }
 
     /// Statistics over the water particles inside the granular mass: where the interpolated solid fraction
-    /// is at least half the column's initial one.
+    /// is at least half the column's initial one (pore_pressure.hpp).
     [[nodiscard]] PorePressureSummary pore_pressure_summary() const {
-        PorePressureSummary s;
-        const Real inside = Real(0.5) * static_cast<Real>(case_.soil.solid_fraction);
-        double sum_p = 0, sum_phi = 0;
-        for (std::size_t i = 0; i < water_.size(); ++i) {
-            if (Real(1) - phi_l_[i] < inside) continue;
-            const double pe = static_cast<double>(excess_pressure(i));
-            if (s.particles == 0) s.excess_min = s.excess_max = pe;
-            s.excess_min = std::min(s.excess_min, pe);
-            s.excess_max = std::max(s.excess_max, pe);
-            sum_p += pe;
-            sum_phi += static_cast<double>(phi_l_[i]);
-            ++s.particles;
-        }
-        if (s.particles > 0) {
-            s.excess_mean = sum_p / static_cast<double>(s.particles);
-            s.fluid_fraction_mean = sum_phi / static_cast<double>(s.particles);
-        }
-        // The bulk's compaction or dilation: the spreading column's thinned edges move the mean phi_l of the
-        // water inside the mass the other way, the median packing of the grains is robust to them.
-        std::vector<double> packing(soil_.soil().size());
-        for (std::size_t k = 0; k < packing.size(); ++k)
-            packing[k] = static_cast<double>(soil_.soil().rho[k] / grain_density_);
-        if (!packing.empty()) {
-            const auto mid = packing.begin() + static_cast<std::ptrdiff_t>(packing.size() / 2);
-            std::nth_element(packing.begin(), mid, packing.end());
-            s.packing_median = *mid;
-        }
-        return s;
+        return summarise_pore_pressure(water_, phi_l_,
+                                       Real(0.5) * static_cast<Real>(case_.soil.solid_fraction),
+                                       clear_water(), soil_.soil(), grain_density_);
     }
 
     /// Shepard interpolation of the water's excess pore pressure at a point (NaN where no water is near).
     [[nodiscard]] double excess_pressure_at(double px, double py) const {
-        const Vec<Dim, Real> p{{static_cast<Real>(px), static_cast<Real>(py)}};
-        double sw = 0.0, swp = 0.0;
-        water_cells_.for_each_range(p, [&](std::size_t b, std::size_t e) {
-            for (std::size_t j = b; j < e; ++j) {
-                const double dx = px - static_cast<double>(water_.x[0][j]),
-                             dy = py - static_cast<double>(water_.x[1][j]);
-                const double w =
-                    static_cast<double>(kernel_.W(static_cast<Real>(std::sqrt(dx * dx + dy * dy)))) *
-                    static_cast<double>(water_.m[j] / water_.rho[j]);
-                sw += w;
-                swp += w * static_cast<double>(excess_pressure(j));
-            }
-        });
-        return sw > 0.0 ? swp / sw : std::nan("");
+        return sph::excess_pressure_at(px, py, water_, water_cells_, kernel_, clear_water());
     }
 
     [[nodiscard]] double time() const { return time_; }
@@ -376,6 +326,11 @@ public:
     void drag_step(Real dt) { exchange_drag(dt); }
 
 private:
+    [[nodiscard]] ClearWater<Real> clear_water() const {
+        return {eos_.reference_density, static_cast<Real>(case_.gravity),
+                static_cast<Real>(case_.water_level)};
+    }
+
     void update_forces() {
         mixture_fractions();
         intrinsic_state();
