@@ -12,6 +12,24 @@ using namespace granval;
 using namespace granval::sph;
 
 namespace {
+/// A 5 cm x 10 cm water column released in a 0.3 m x 0.15 m tank, with extra lines for [sph].
+CaseSpec small_dam_break(double dx, double end, const std::string& sph_extra = "") {
+    const std::string toml =
+        "[tank]\nlength = 0.3\nheight = 0.15\n[water]\ncolumn_length = 0.05\ncolumn_height = 0.1\n"
+        "[sph]\ndx = " +
+        config::format_real(dx) + "\n" + sph_extra + "[time]\nend = " + config::format_real(end) + "\n";
+    return resolve_case(config::parse(case_schema(), toml, "db"));
+}
+
+/// The farthest fluid particle's x (m).
+template <class Solver>
+double front(const Solver& s) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < s.fluid().size(); ++i)
+        m = std::max(m, static_cast<double>(s.fluid().x[0][i]));
+    return m;
+}
+
 CaseSpec tank_case(double level, double dx) {
     const std::string toml = "[tank]\nlength = 0.1\nheight = 0.1\n[water]\nlevel = " + config::format_real(level) +
                              "\n[sph]\ndx = " + config::format_real(dx) + "\n[time]\nend = 1.0\n";
@@ -51,20 +69,14 @@ TEST(WaterSolver, MassIsConservedAndNothingMovesWithoutGravity) {
 }
 
 TEST(WaterSolver, FloatAndDoubleAgreeOnAShortDamBreak) {
-    const std::string toml = "[tank]\nlength = 0.3\nheight = 0.15\n[water]\ncolumn_length = 0.05\ncolumn_height = 0.1\n"
-                             "[sph]\ndx = 0.0025\n[time]\nend = 0.05\n";
-    const CaseSpec spec = resolve_case(config::parse(case_schema(), toml, "db"));
+    const CaseSpec spec = small_dam_break(0.0025, 0.05);
     WaterSolver<2, double, WendlandC2<2, double>> d(spec);
     WaterSolver<2, float, WendlandC2<2, float>> f(spec);
     d.initialise();
     f.initialise();
     while (d.time() < 0.05) d.step(static_cast<double>(0.05 - d.time()));
-    while (f.time() < 0.05 - 1e-7) f.step(static_cast<float>(0.05 - f.time()));
-    auto front = [](const auto& s) {
-        double m = 0.0;
-        for (std::size_t i = 0; i < s.fluid().size(); ++i) m = std::max(m, static_cast<double>(s.fluid().x[0][i]));
-        return m;
-    };
+    while (f.time() < 0.05 - 1e-7)
+        f.step(static_cast<float>(0.05 - f.time()));
     EXPECT_GT(front(d), 0.06); // it moved
     EXPECT_NEAR(front(f), front(d), 0.1 * 0.0025);
 }
@@ -74,12 +86,9 @@ TEST(WaterSolver, DamBreakIsSecondOrderInTime) {
     // differ from the finest run's by e(C) ~ C^p. First order (the density rate at the drift's end point, or
     // the viscous terms on v_{n+1/2}; integrator.hpp) gives e(0.2) / e(0.1) = 7/3 and e(0.1) / e(0.05) = 3,
     // second order 63/15 = 4.2 and 5.
-    const std::string toml =
-        "[tank]\nlength = 0.3\nheight = 0.15\n[water]\ncolumn_length = 0.05\ncolumn_height = 0.1\n"
-        "[sph]\ndx = 0.005\n[time]\nend = 0.02\n";
     const double end = 0.02;
     auto positions = [&](double cfl) {
-        CaseSpec spec = resolve_case(config::parse(case_schema(), toml, "db"));
+        CaseSpec spec = small_dam_break(0.005, end);
         spec.cfl = cfl;
         WaterSolver<2, double, WendlandC2<2, double>> s(spec);
         s.initialise();
@@ -108,20 +117,15 @@ TEST(WaterSolver, StrongDensityDiffusionStaysStable) {
     // delta = 1 (the schema's largest) at the default Courant number: the midpoint density extrapolates the
     // diffusion's rate, stable only below delta dt c0 / h of about 0.16 (time_step.hpp); without
     // density_diffusion_limit this dam break blows up within 0.05 s.
-    const std::string toml =
-        "[tank]\nlength = 0.3\nheight = 0.15\n[water]\ncolumn_length = 0.05\ncolumn_height = 0.1\n"
-        "[sph]\ndx = 0.005\ndensity_diffusion = 1.0\n[time]\nend = 0.1\n";
-    const CaseSpec spec = resolve_case(config::parse(case_schema(), toml, "db"));
+    const CaseSpec spec = small_dam_break(0.005, 0.1, "density_diffusion = 1.0\n");
     WaterSolver<2, double, WendlandC2<2, double>> s(spec);
     s.initialise();
     while (s.time() < 0.1 - 1e-12)
         s.step(0.1 - s.time());
     EXPECT_EQ(s.find_non_finite(), "");
-    double front = 0.0, vmax = 0.0;
-    for (std::size_t i = 0; i < s.fluid().size(); ++i) {
-        front = std::max(front, s.fluid().x[0][i]);
+    double vmax = 0.0;
+    for (std::size_t i = 0; i < s.fluid().size(); ++i)
         vmax = std::max(vmax, std::hypot(s.fluid().v[0][i], s.fluid().v[1][i]));
-    }
-    EXPECT_GT(front, 0.1); // it flowed
+    EXPECT_GT(front(s), 0.1); // it flowed
     EXPECT_LT(vmax, 2.0);  // below 2 sqrt(g H0) = 2 m/s, the shallow-water bound
 }
