@@ -21,6 +21,15 @@ const config::Schema& case_schema() {
                .min_exclusive = true});
         s.add({.key = "tank.height", .kind = Kind::Real, .unit = "m", .doc = "height of the side walls above the floor (y = 0)",
                .min = 0.0, .min_exclusive = true});
+        s.add(
+            {.key = "tank.width",
+             .kind = Kind::Real,
+             .unit = "m",
+             .doc =
+                 "distance between the tank's side walls, out of the model's plane (the paper's tank: 0.10); "
+                 "used only by soil.side_wall_friction; 0 = not given",
+             .default_value = 0.0,
+             .min = 0.0});
         s.add({.key = "water.column_length", .kind = Kind::Real, .unit = "m",
                .doc = "length of a water column against the left wall (dam break); 0 = none", .default_value = 0.0,
                .min = 0.0});
@@ -75,6 +84,18 @@ const config::Schema& case_schema() {
                       "particle's stress is zero (a thinned toe at the tension cut-off); free-slip floors: none "
                       "(soil_wall_boundary.hpp, docs/models.md)",
                .default_value = true});
+        s.add({.key = "soil.side_wall_friction",
+               .kind = Kind::Real,
+               .unit = "deg",
+               .doc = "Coulomb friction angle delta_w of the grains on the two side walls tank.width apart: "
+                      "a drag "
+                      "2 tan(delta_w) |sigma'_zz| / W per unit volume against the slip, which a plane-strain "
+                      "model "
+                      "lacks (models/side_wall_friction.hpp); not in the seed paper's model; 0 = none",
+               .default_value = 0.0,
+               .min = 0.0,
+               .max = 90.0,
+               .max_exclusive = true});
         s.add({.key = "soil.dilatancy_model", .kind = Kind::Choice,
                .doc = "fixed: soil.dilatancy_angle throughout; critical_state: psi from the solid fraction, tan psi = "
                       "K3 (phi - phi_eq), phi evolving with the shear (Wang et al. 2017 Eqs. 8-11, docs/models.md); "
@@ -243,6 +264,7 @@ CaseSpec resolve_case(const config::Config& c) {
     s.name = c.string("case.name");
     s.tank_length = c.real("tank.length");
     s.tank_height = c.real("tank.height");
+    s.tank_width = c.real("tank.width");
     const double cl = c.real("water.column_length"), ch = c.real("water.column_height"), level = c.real("water.level");
     if ((cl > 0) != (ch > 0))
         fail("water.column_length = " + config::format_real(cl) + " and water.column_height = " + config::format_real(ch) +
@@ -284,6 +306,11 @@ CaseSpec resolve_case(const config::Config& c) {
     so.wall_condition = c.string("soil.wall_condition");
     so.basal_friction = c.real("soil.basal_friction");
     so.floor_friction = c.boolean("soil.floor_friction");
+    so.side_wall_friction = c.real("soil.side_wall_friction");
+    if (so.side_wall_friction > 0 && !(s.tank_width > 0))
+        fail("soil.side_wall_friction = " + config::format_real(so.side_wall_friction) +
+             " deg needs the distance between the side walls: tank.width is " +
+             config::format_real(s.tank_width) + " m, expected > 0");
     so.dilatancy_model = c.string("soil.dilatancy_model");
     so.plastic_potential = c.string("soil.plastic_potential");
     so.dilatancy_fraction = c.string("soil.dilatancy_fraction");

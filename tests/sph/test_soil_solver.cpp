@@ -131,6 +131,12 @@ TEST(SoilCase, BadInputNamesTheKey) {
     EXPECT_NE(error_of({"soil.column_height=0.2"}).find("soil.column_height"), std::string::npos);
     EXPECT_NE(error_of({"soil.dilatancy_angle=30"}).find("soil.dilatancy_angle"), std::string::npos);
     EXPECT_NE(error_of({"water.level=0.01"}).find("below the soil column top"), std::string::npos);
+    const std::string walls = error_of({"soil.side_wall_friction=20"});
+    EXPECT_NE(walls.find("soil.side_wall_friction"), std::string::npos) << walls;
+    EXPECT_NE(walls.find("tank.width"), std::string::npos) << walls;
+    EXPECT_NE(error_of({"soil.side_wall_friction=-1"}).find("soil.side_wall_friction"), std::string::npos);
+    EXPECT_NE(error_of({"tank.width=-0.1"}).find("tank.width"), std::string::npos);
+    EXPECT_EQ(error_of({"soil.side_wall_friction=20", "tank.width=0.1"}), "");
     EXPECT_EQ(error_of({}), "");
 }
 
@@ -184,6 +190,34 @@ TEST(SoilSolver, FreeSlipFloorLetsTheColumnSpreadFartherThanNoSlip) {
     EXPECT_GT(free_slip, no_slip);
     EXPECT_GE(basal, no_slip - 0.004);
     EXPECT_LE(basal, free_slip + 0.004);
+}
+
+TEST(SoilSolver, SideWallFrictionShortensTheDeposit) {
+    // Side walls 5 cm apart with delta_w = 20 deg: the 3 x 4 cm column stops shorter and higher (granval
+    // simulate's front 76.0 against 84.1 mm, top 28.4 against 27.0 mm at 0.3 s, when both have stopped);
+    // without the term the two runs are identical and this fails.
+    auto deposit = [](const std::vector<std::string>& sets) {
+        std::vector<std::string> all{"soil.youngs_modulus=1e6", "tank.width=0.05"};
+        all.insert(all.end(), sets.begin(), sets.end());
+        Solver solver(soil_case(all));
+        solver.initialise();
+        solver.release();
+        while (solver.time() < 0.3)
+            solver.step(0.3 - solver.time());
+        double xmax = 0.0, ymax = 0.0;
+        for (std::size_t i = 0; i < solver.soil().size(); ++i) {
+            xmax = std::max(xmax, solver.soil().x[0][i]);
+            ymax = std::max(ymax, solver.soil().x[1][i]);
+        }
+        return std::pair{xmax, ymax};
+    };
+    const double dx = 0.004;
+    const auto [plane_x, plane_y] = deposit({});
+    const auto [walls_x, walls_y] = deposit({"soil.side_wall_friction=20"});
+    EXPECT_LT(walls_x, plane_x - dx) << "plane strain " << plane_x << " m, with side walls " << walls_x
+                                     << " m";
+    EXPECT_GT(walls_y, plane_y + 0.1 * dx) << "plane strain " << plane_y << " m, with side walls " << walls_y;
+    EXPECT_GT(walls_x, 0.03 + 5 * dx) << "the column still collapses";
 }
 
 TEST(SoilSolver, RelaxationBehindTheGateEndsAtRestAtTimeZero) {

@@ -28,6 +28,7 @@ struct SoilSpec {
     std::string wall_condition = "no_slip";
     double basal_friction = 0; ///< deg, 0 = none
     bool floor_friction = true;            ///< Coulomb friction of the floor on every soil particle near it
+    double side_wall_friction = 0;         ///< deg, delta_w of the tank's side walls (tank.width); 0 = none
     std::string dilatancy_model = "fixed"; ///< "fixed" or "critical_state"
     std::string plastic_potential = "eq8"; ///< "eq3" (Eq. 3 as printed) or "eq8" (dilates at Eq. 8's rate)
     std::string dilatancy_fraction =
@@ -60,6 +61,7 @@ struct CaseSpec {
     std::string name;
     // tank: left wall at x = 0, floor at y = 0
     double tank_length, tank_height;
+    double tank_width = 0;    ///< m, between the side walls out of the plane; 0 = not given (plane strain)
     std::vector<Block> water; ///< regions initially filled with water
     double water_surface;     ///< m, highest initial water level (hydrostatic initialisation reference)
     // fluid

@@ -16,6 +16,7 @@
 #include "granval/sph/models/artificial_stress.hpp"
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
+#include "granval/sph/models/side_wall_friction.hpp"
 #include "granval/sph/neighbours.hpp"
 #include "granval/sph/setup.hpp"
 #include "granval/sph/soil_operators.hpp"
@@ -61,6 +62,7 @@ public:
                                                            : c.gate.wall_condition == "free_slip"),
           basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
+          side_walls_(SideWallFriction<Real>::from(c.soil.side_wall_friction, c.tank_width)),
           critical_state_(c.soil.dilatancy_model == "critical_state"),
           packing_dilatancy_(c.soil.dilatancy_fraction == "packing"),
           initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
@@ -479,6 +481,12 @@ private:
             soil_.a[0][i] = ax + gravity_[0] + (external_a_[0].empty() ? Real(0) : external_a_[0][i]);
             soil_.a[1][i] =
                 soil_.a[1][i] + gravity_[1] + (external_a_[1].empty() ? Real(0) : external_a_[1][i]);
+            if (side_walls_.active()) {
+                const Real f = side_walls_.damping(soil_.v[0][i], soil_.v[1][i], state_.stress[i].zz,
+                                                   soil_.rho[i], step_dt_);
+                soil_.a[0][i] -= f * soil_.v[0][i];
+                soil_.a[1][i] -= f * soil_.v[1][i];
+            }
         }
     }
 
@@ -493,6 +501,7 @@ private:
     bool gate_free_slip_; ///< the same for the gate (gate.wall_condition)
     Real basal_tan_;
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
+    SideWallFriction<Real> side_walls_; ///< the tank's side walls out of the plane (soil.side_wall_friction)
     bool critical_state_;
     bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
     Real initial_packing_, inv_grain_density_;
