@@ -3,9 +3,11 @@
 #include "granval/sph/kernels.hpp"
 #include "granval/sph/soil_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
 #include <numbers>
+#include <utility>
 
 using namespace granval;
 using namespace granval::sph;
@@ -29,6 +31,24 @@ std::string error_of(const std::vector<std::string>& sets) {
 }
 
 using Solver = SoilSolver<2, double, CubicSpline<2, double>>;
+
+/// The soft column (E = 1 MPa) released at t = 0 and run to t_end: the farthest and the highest soil
+/// particle.
+std::pair<double, double> extent_after(double t_end, const std::vector<std::string>& sets) {
+    std::vector<std::string> all{"soil.youngs_modulus=1e6"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    Solver solver(soil_case(all));
+    solver.initialise();
+    solver.release();
+    while (solver.time() < t_end)
+        solver.step(t_end - solver.time());
+    double xmax = 0.0, ymax = 0.0;
+    for (std::size_t i = 0; i < solver.soil().size(); ++i) {
+        xmax = std::max(xmax, solver.soil().x[0][i]);
+        ymax = std::max(ymax, solver.soil().x[1][i]);
+    }
+    return {xmax, ymax};
+}
 } // namespace
 
 TEST(SoilSolver, GeostaticColumnBehindClosedGateStaysAtRest) {
@@ -174,17 +194,7 @@ TEST(SoilSolver, AFreeSlipLiftedGateLeavesTheColumnTopWhereItWas) {
 }
 
 TEST(SoilSolver, FreeSlipFloorLetsTheColumnSpreadFartherThanNoSlip) {
-    auto front_after = [](const std::vector<std::string>& sets) {
-        std::vector<std::string> all{"soil.youngs_modulus=1e6"};
-        all.insert(all.end(), sets.begin(), sets.end());
-        Solver solver(soil_case(all));
-        solver.initialise();
-        solver.release();
-        while (solver.time() < 0.1) solver.step(0.1 - solver.time());
-        double xmax = 0.0;
-        for (double x : solver.soil().x[0]) xmax = std::max(xmax, x);
-        return xmax;
-    };
+    auto front_after = [](const std::vector<std::string>& sets) { return extent_after(0.1, sets).first; };
     const double no_slip = front_after({}), free_slip = front_after({"soil.wall_condition=free_slip"});
     const double basal = front_after({"soil.basal_friction=20"});
     EXPECT_GT(free_slip, no_slip);
@@ -196,24 +206,9 @@ TEST(SoilSolver, SideWallFrictionShortensTheDeposit) {
     // Side walls 5 cm apart with delta_w = 20 deg: the 3 x 4 cm column stops shorter and higher (granval
     // simulate's front 76.0 against 84.1 mm, top 28.4 against 27.0 mm at 0.3 s, when both have stopped);
     // without the term the two runs are identical and this fails.
-    auto deposit = [](const std::vector<std::string>& sets) {
-        std::vector<std::string> all{"soil.youngs_modulus=1e6", "tank.width=0.05"};
-        all.insert(all.end(), sets.begin(), sets.end());
-        Solver solver(soil_case(all));
-        solver.initialise();
-        solver.release();
-        while (solver.time() < 0.3)
-            solver.step(0.3 - solver.time());
-        double xmax = 0.0, ymax = 0.0;
-        for (std::size_t i = 0; i < solver.soil().size(); ++i) {
-            xmax = std::max(xmax, solver.soil().x[0][i]);
-            ymax = std::max(ymax, solver.soil().x[1][i]);
-        }
-        return std::pair{xmax, ymax};
-    };
     const double dx = 0.004;
-    const auto [plane_x, plane_y] = deposit({});
-    const auto [walls_x, walls_y] = deposit({"soil.side_wall_friction=20"});
+    const auto [plane_x, plane_y] = extent_after(0.3, {"tank.width=0.05"});
+    const auto [walls_x, walls_y] = extent_after(0.3, {"tank.width=0.05", "soil.side_wall_friction=20"});
     EXPECT_LT(walls_x, plane_x - dx) << "plane strain " << plane_x << " m, with side walls " << walls_x
                                      << " m";
     EXPECT_GT(walls_y, plane_y + 0.1 * dx) << "plane strain " << plane_y << " m, with side walls " << walls_y;
