@@ -44,6 +44,7 @@ void add_compare_command(CLI::App& app) {
         std::string tolerances, index;
         std::vector<std::string> resolutions;
         double lag_range = -1.0;
+        double duration_threshold = 0.0;
         bool strict = false, timings = false;
     };
     auto args = std::make_shared<Args>();
@@ -70,6 +71,10 @@ void add_compare_command(CLI::App& app) {
     cmd->add_option("--lag-range", args->lag_range,
                     "fit a time lag within +/- this many s and report it (never applied); 0: none "
                     "(default: validation.lag_range, else 0.1)");
+    CLI::Option* threshold = cmd->add_option(
+        "--duration-threshold", args->duration_threshold,
+        "the collapse is over when the profile sweeps less than this fraction of H0 L0 in 0.1 s "
+        "(default: validation.duration_threshold, else 0.01)");
     cmd->add_option("--grid-dx", args->rq.grid_dx,
                     "spacing of the common x grid (m); default: the coarser series'");
     cmd->add_option("--case-name", args->rq.case_name,
@@ -78,11 +83,18 @@ void add_compare_command(CLI::App& app) {
     cmd->add_flag("--require-tolerances", args->rq.require_tolerances, "fail when no tolerances are found");
     cmd->add_flag("--strict", args->strict, "exit non-zero when a judged score fails its tolerance");
     cmd->add_flag("--timings", args->timings, "print the time each stage took");
-    cmd->callback([args] {
+    cmd->callback([args, threshold] {
         compare::ComparisonRequest rq = args->rq;
         if (!args->tolerances.empty()) rq.tolerances = args->tolerances;
         if (!args->index.empty()) rq.index_root = args->index;
         if (args->lag_range >= 0.0) rq.lag_range = args->lag_range;
+        if (threshold->count() > 0) {
+            const double thr = args->duration_threshold;
+            if (!(thr > 0.0 && thr <= 1.0))
+                throw Error("--duration-threshold " + config::format_real(thr) +
+                            ": expected a fraction of the column area H0 L0 in (0, 1]");
+            rq.duration_threshold = thr;
+        }
         for (const std::string& r : args->resolutions)
             rq.resolutions.push_back(parse_resolution(r));
         compare::ComparisonTimings t;

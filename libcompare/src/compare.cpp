@@ -139,6 +139,22 @@ Comparison compare_series(const ProfileSeries& experiment, const ProfileSeries& 
     c.duration_exp = collapse_duration(experiment, options.collapse);
     c.duration_sim = collapse_duration(simulation, options.collapse);
     c.scalars = scalar_metrics(c.aligned, c.per_time, c.duration_exp, c.duration_sim);
+    // "Negligible" is the one free choice of the paper's definition; a creeping deposit makes the duration
+    // depend on it, so the report gives both durations at half and at twice the threshold as well.
+    const double thr = options.collapse.threshold;
+    c.scalars.push_back({"collapse_duration_threshold", thr, "-",
+                         "largest area swept in 0.1 s, / H0 L0, at which a collapse counts as over"});
+    for (const auto& [factor, label] : {std::pair{0.5, "half"}, std::pair{2.0, "twice"}}) {
+        CollapseDurationOptions o = options.collapse;
+        o.threshold = factor * thr;
+        const std::string at = std::string("_at_") + label + "_threshold";
+        c.scalars.push_back(
+            {"collapse_duration_exp" + at, collapse_duration(experiment, o).duration, "s",
+             "collapse duration of the experiment at " + std::string(label) + " the threshold"});
+        c.scalars.push_back(
+            {"collapse_duration_sim" + at, collapse_duration(simulation, o).duration, "s",
+             "collapse duration of the simulation at " + std::string(label) + " the threshold"});
+    }
     return c;
 }
 

@@ -95,6 +95,9 @@ Scores run_comparison(const ComparisonRequest& rq, ComparisonTimings* timings) {
     CompareOptions opt;
     opt.align.dx = rq.grid_dx;
     opt.align.lag_range = rq.lag_range ? *rq.lag_range : (tol ? tol->lag_range : 0.1);
+    opt.collapse.threshold = rq.duration_threshold
+                                 ? *rq.duration_threshold
+                                 : (tol ? tol->duration_threshold : CollapseDurationOptions{}.threshold);
     const Comparison c = compare_series(exp, sim, opt, "experiment '" + rq.experiment.string() + "'",
                                         "simulation '" + rq.simulation.string() + "'");
     tm.compare = seconds_since(t0);

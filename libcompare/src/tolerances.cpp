@@ -59,6 +59,7 @@ Tolerances parse_tolerances(std::string_view text, const std::string& source) {
     for (const config::JudgedMetric& j : config::judged_metric_definitions())
         t.max.emplace_back(j.key, cfg.real(std::string("validation.") + j.key + "_max"));
     t.lag_range = cfg.real("validation.lag_range");
+    t.duration_threshold = cfg.real("validation.duration_threshold");
     t.profile_times = cfg.list("validation.profile_times");
     t.u_input = cfg.real("validation.u_input");
     return t;

@@ -1,5 +1,7 @@
 #include "granval/core/validation_keys.hpp"
 
+#include "granval/core/collapse.hpp"
+
 #include <limits>
 
 namespace granval::config {
@@ -31,6 +33,17 @@ void add_validation_keys(Schema& schema, bool tolerances_required) {
     schema.add({.key = "validation.lag_range", .kind = Kind::Real, .unit = "s",
                 .doc = "fit a time lag in [-lag_range, lag_range] and report it beside the scores (never applied); 0: no fit",
                 .default_value = 0.1, .min = 0.0, .max = 10.0});
+    schema.add(
+        {.key = "validation.duration_threshold",
+         .kind = Kind::Real,
+         .unit = "-",
+         .doc =
+             "the collapse is over when the area swept by the profile in 0.1 s stays below this fraction of "
+             "H0 L0 (Wang et al. 2017's \"negligible\"); the same for both series",
+         .default_value = CollapseDurationOptions{}.threshold,
+         .min = 0.0,
+         .max = 1.0,
+         .min_exclusive = true});
     schema.add({.key = "validation.profile_times", .kind = Kind::RealList, .unit = "s",
                 .doc = "times since release of the report's profile overlays; empty: six spread over the overlap",
                 .default_value = std::vector<double>{}, .min = 0.0});

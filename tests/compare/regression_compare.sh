@@ -35,6 +35,21 @@ grep -q 'data-figure="runout"' reports/dry/index.html || fail "runout figure mis
 grep -q 'href="dry/index.html"' reports/index.html || fail "index does not list the case"
 grep -q '^case dry: pass' compare.out || fail "summary not printed"
 
+# The duration threshold: one for both series, from the option, with the durations at half and twice it.
+"$granval" compare exp.h5 sim.h5 --out reports/threshold --tolerances tol.toml --duration-threshold 0.02 > /dev/null
+value() { # scores.json, key: the score's value
+    grep -A1 "\"key\": \"$2\"," "$1" | sed -n 's/.*"value": \(.*\),$/\1/p'
+}
+t=reports/threshold/scores.json d=reports/dry/scores.json
+[ "$(value $t collapse_duration_threshold)" = 0.02 ] || fail "--duration-threshold not applied"
+[ "$(value $d collapse_duration_threshold)" = 0.01 ] || fail "default duration threshold is not 0.01"
+[ "$(value $t collapse_duration_sim_at_half_threshold)" = "$(value $d collapse_duration_sim)" ] ||
+    fail "duration at half of 0.02 differs from the duration at 0.01"
+[ "$(value $d collapse_duration_sim_at_twice_threshold)" = "$(value $t collapse_duration_sim)" ] ||
+    fail "duration at twice 0.01 differs from the duration at 0.02"
+[ "$(value $t collapse_duration_sim)" != "$(value $d collapse_duration_sim)" ] ||
+    fail "the threshold did not change the duration"
+
 # The report is rebuilt from the folder alone.
 rm reports/dry/index.html
 "$granval" report reports/dry > /dev/null
@@ -68,5 +83,6 @@ expect_error attribute "'gate_x' is missing" "$granval" compare exp.h5 nogate.h5
 expect_error times "do not overlap" "$granval" compare exp.h5 late.h5 --out bad/times
 expect_error tolerances "runout_error_max" "$granval" compare exp.h5 sim.h5 --out bad/tolerances --tolerances partial.toml
 expect_error swapped "expected 'experiment'" "$granval" compare sim.h5 exp.h5 --out bad/swapped
+expect_error threshold "expected a fraction of the column area" "$granval" compare exp.h5 sim.h5 --out bad/threshold --duration-threshold 0
 expect_error missing "missing.h5" "$granval" compare exp.h5 missing.h5 --out bad/missing
 echo "compare regression: ok"

@@ -108,6 +108,39 @@ TEST(Align, CollapseDurationIsTheCoreDefinition) {
     EXPECT_GT(c.value("collapse_duration_sim"), c.value("collapse_duration_exp"));
 }
 
+TEST(Align, OneDurationThresholdForBothAndTheDurationsAtHalfAndTwiceIt) {
+    SyntheticCollapse e;
+    e.duration = 2.0;
+    SyntheticCollapse s = e;
+    s.source = "simulation";
+    s.time_scale = 0.25;
+    const ProfileSeries es = e.series(), ss = s.series();
+    CompareOptions opt;
+    opt.collapse.threshold = 0.02;
+    const Comparison c = compare_series(es, ss, opt, "exp", "sim");
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_threshold"), 0.02);
+    auto at = [](const ProfileSeries& p, double thr) {
+        granval::CollapseDurationOptions o;
+        o.threshold = thr;
+        return granval::collapse_duration(p, o).duration;
+    };
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_exp"), at(es, 0.02));
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_sim"), at(ss, 0.02));
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_exp_at_half_threshold"), at(es, 0.01));
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_sim_at_half_threshold"), at(ss, 0.01));
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_exp_at_twice_threshold"), at(es, 0.04));
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_sim_at_twice_threshold"), at(ss, 0.04));
+    // An exponential approach: a stricter "negligible" ends it later, for both series.
+    for (const char* side : {"exp", "sim"}) {
+        const std::string k = std::string("collapse_duration_") + side;
+        EXPECT_GT(c.value(k + "_at_half_threshold"), c.value(k)) << side;
+        EXPECT_GT(c.value(k), c.value(k + "_at_twice_threshold")) << side;
+    }
+    EXPECT_DOUBLE_EQ(c.value("collapse_duration_error"),
+                     (c.value("collapse_duration_sim") - c.value("collapse_duration_exp")) /
+                         c.value("collapse_duration_exp"));
+}
+
 TEST(Align, NonOverlappingTimesAreAnErrorNamingBothRanges) {
     SyntheticCollapse e;
     ProfileSeries es = e.series();

@@ -126,6 +126,21 @@ TEST(Tolerances, MissingKeysAreNamed) {
     EXPECT_NE(typo.find("unknown key 'validation.nrmse_max'"), std::string::npos) << typo;
 }
 
+TEST(Tolerances, DurationThresholdIsReadAndBoundedByTheSchema) {
+    EXPECT_DOUBLE_EQ(parse_tolerances(kTolerances, "case.toml").duration_threshold,
+                     granval::CollapseDurationOptions{}.threshold);
+    const Tolerances t =
+        parse_tolerances(std::string(kTolerances) + "duration_threshold = 0.005\n", "c.toml");
+    EXPECT_DOUBLE_EQ(t.duration_threshold, 0.005);
+    for (const char* bad : {"0.0", "-0.01", "1.5"}) {
+        const std::string msg = error_of([&] {
+            parse_tolerances(std::string(kTolerances) + "duration_threshold = " + bad + "\n", "c.toml");
+        });
+        EXPECT_NE(msg.find("validation.duration_threshold"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("c.toml"), std::string::npos) << msg;
+    }
+}
+
 TEST(Tolerances, SchemaFragmentMergesIntoACaseSchema) {
     granval::config::Schema schema;
     schema.add({.key = "case.name",

@@ -23,6 +23,8 @@ struct ComparisonRequest {
     bool require_tolerances = false; ///< fail (instead of "not judged") when no tolerances are found
     std::string case_name; ///< empty: the simulation's provenance "case", else the out folder's name
     std::optional<double> lag_range; ///< s; none: the tolerance file's validation.lag_range (0.1 without one)
+    /// Collapse-duration threshold (fraction of H0 L0 per 0.1 s); none: validation.duration_threshold (0.01).
+    std::optional<double> duration_threshold;
     double grid_dx = 0.0;            ///< m, common grid spacing; 0: automatic
     std::optional<std::filesystem::path> index_root; ///< rewrite <root>/index.html afterwards
 };

@@ -3,6 +3,7 @@
 // options. add_validation_keys() is the schema fragment the case schema merges; load_tolerances() reads only
 // the [validation] table of a case file (or of a file holding nothing else), so compare needs no solver
 // schema.
+#include "granval/core/collapse.hpp"
 #include "granval/core/schema.hpp"
 
 #include <filesystem>
@@ -22,6 +23,7 @@ struct Tolerances {
     std::string source;                              ///< file they came from, for the report
     std::vector<std::pair<std::string, double>> max; ///< judged metric key -> largest accepted |value|
     double lag_range = 0.0;                          ///< s, validation.lag_range
+    double duration_threshold = CollapseDurationOptions{}.threshold; ///< -, validation.duration_threshold
     std::vector<double> profile_times; ///< s, validation.profile_times (empty: chosen automatically)
     double u_input = 0.0;              ///< -, validation.u_input
     [[nodiscard]] std::optional<double> tolerance(std::string_view metric) const;
