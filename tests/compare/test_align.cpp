@@ -95,13 +95,21 @@ TEST(Align, LagFitRecoversAKnownLagAndIsNotApplied) {
     EXPECT_GT(c.value("nrmse_h"), 0.0);
 }
 
-TEST(Align, CollapseDurationIsTheCoreDefinition) {
+namespace {
+// An experiment of `duration` s and a simulation of the same collapse, slower (e-folding time
+// sim_time_scale).
+std::pair<ProfileSeries, ProfileSeries> slower_simulation(double duration, double sim_time_scale) {
     SyntheticCollapse e;
-    e.duration = 1.5;
+    e.duration = duration;
     SyntheticCollapse s = e;
     s.source = "simulation";
-    s.time_scale = 0.2;
-    const ProfileSeries es = e.series(), ss = s.series();
+    s.time_scale = sim_time_scale;
+    return {e.series(), s.series()};
+}
+} // namespace
+
+TEST(Align, CollapseDurationIsTheCoreDefinition) {
+    const auto [es, ss] = slower_simulation(1.5, 0.2);
     const Comparison c = compare_series(es, ss, {}, "exp", "sim");
     EXPECT_DOUBLE_EQ(c.value("collapse_duration_exp"), granval::collapse_duration(es).duration);
     EXPECT_DOUBLE_EQ(c.value("collapse_duration_sim"), granval::collapse_duration(ss).duration);
@@ -109,12 +117,7 @@ TEST(Align, CollapseDurationIsTheCoreDefinition) {
 }
 
 TEST(Align, OneDurationThresholdForBothAndTheDurationsAtHalfAndTwiceIt) {
-    SyntheticCollapse e;
-    e.duration = 2.0;
-    SyntheticCollapse s = e;
-    s.source = "simulation";
-    s.time_scale = 0.25;
-    const ProfileSeries es = e.series(), ss = s.series();
+    const auto [es, ss] = slower_simulation(2.0, 0.25);
     CompareOptions opt;
     opt.collapse.threshold = 0.02;
     const Comparison c = compare_series(es, ss, opt, "exp", "sim");
