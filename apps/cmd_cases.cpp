@@ -1,7 +1,7 @@
 // granval cases: the reference of every case-file key (what docs/cases.md holds).
 #include "commands.hpp"
 
-#include "granval/sph/case.hpp"
+#include "granval/sph/io/case.hpp"
 
 #include <iostream>
 

@@ -3,8 +3,8 @@
 
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/simulate.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/io/simulate.hpp"
 
 #include <iostream>
 

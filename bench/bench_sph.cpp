@@ -3,9 +3,9 @@
 // run (memory must not grow with the step count).
 //   bench_sph PARTICLES THREADS STEPS [double|float]
 #include "granval/core/schema.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/water_solver.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/solvers/water_solver.hpp"
 
 #include <omp.h>
 

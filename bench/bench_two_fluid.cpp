@@ -5,9 +5,9 @@
 // across sub-step settings, not the particle-steps.
 //   bench_two_fluid CASE.toml DX THREADS STEPS [key=value ...]     (sph.precision=float for float)
 #include "granval/core/schema.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/two_fluid_solver.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/solvers/two_fluid_solver.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -5,7 +5,8 @@ add_library(granval_sph
   src/output.cpp
   src/run.cpp)
 add_library(granval::sph ALIAS granval_sph)
-target_include_directories(granval_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(granval_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(granval_sph PUBLIC granval::core OpenMP::OpenMP_CXX PRIVATE granval_warnings granval_optim)
 # GCC's vectorisation report of the TU that instantiates every solver: tests/sph checks from it that each
 # `omp simd` loop of these headers vectorised in the code granval really runs.

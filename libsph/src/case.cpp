@@ -1,7 +1,8 @@
-#include "granval/sph/case.hpp"
+#include "granval/sph/io/case.hpp"
 
 #include "granval/core/error.hpp"
 #include "granval/core/validation_keys.hpp"
+#include "granval/sph/models/flow_angles.hpp"
 
 #include <cmath>
 
@@ -413,6 +414,12 @@ CaseSpec resolve_case(const config::Config& c) {
                  "] m lies outside the tank [0, " + config::format_real(s.tank_length) + "] x [0, " +
                  config::format_real(s.tank_height) + "] m");
     return s;
+}
+
+double floor_friction_coefficient(const SoilSpec& s) {
+    if (!s.floor_friction) return 0.0;
+    if (s.basal_friction > 0.0) return std::tan(radians(s.basal_friction));
+    return s.wall_condition == "free_slip" ? 0.0 : std::tan(radians(s.friction_angle));
 }
 
 } // namespace granval::sph

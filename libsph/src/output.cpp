@@ -1,4 +1,4 @@
-#include "granval/sph/output.hpp"
+#include "granval/sph/io/output.hpp"
 
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"

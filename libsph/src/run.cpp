@@ -1,7 +1,7 @@
 // `granval simulate`: resolves the case, prepares the run folder and hands it to the runner of its kind and
 // precision (water_runner.hpp, granular_runner.hpp; the shared time loop in run_loop.hpp; docs/formats.md).
 #include "granular_runner.hpp"
-#include "granval/sph/simulate.hpp"
+#include "granval/sph/io/simulate.hpp"
 #include "water_runner.hpp"
 
 #include <iostream>

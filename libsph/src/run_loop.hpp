@@ -6,15 +6,15 @@
 #include "granval/core/collapse.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/profile_series.hpp"
-#include "granval/sph/checkpoint.hpp"
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/output.hpp"
-#include "granval/sph/progress.hpp"
-#include "granval/sph/simulate.hpp"
-#include "granval/sph/soil_solver.hpp"
-#include "granval/sph/surface_profile.hpp"
-#include "granval/sph/two_fluid_solver.hpp"
-#include "granval/sph/water_solver.hpp"
+#include "granval/sph/io/checkpoint.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/io/output.hpp"
+#include "granval/sph/io/progress.hpp"
+#include "granval/sph/io/simulate.hpp"
+#include "granval/sph/solvers/soil_solver.hpp"
+#include "granval/sph/operators/surface_profile.hpp"
+#include "granval/sph/solvers/two_fluid_solver.hpp"
+#include "granval/sph/solvers/water_solver.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -160,7 +160,7 @@ void record_bookkeeping(Checkpoint& ck, const Solver& solver, std::size_t output
 }
 
 /// Where a run stands: outputs written, the next output time, the wall time of earlier sessions (resume) and
-/// when this session started. A fresh run starts at zero; restore_bookkeeping fills it on resume.
+/// when this part of the run started. A fresh run starts at zero; restore_bookkeeping fills it on resume.
 struct RunClock {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     std::size_t outputs = 0;

@@ -29,5 +29,5 @@ if(GRANVAL_SPH_VECTORISATION_REPORT)
   set_tests_properties(Sph.EveryOmpSimdLoopVectorises Sph.VectorisationCheckFailsWhenALoopIsNotVectorised
                        PROPERTIES LABELS unit)
   set_tests_properties(Sph.VectorisationCheckFailsWhenALoopIsNotVectorised PROPERTIES
-                       PASS_REGULAR_EXPRESSION "NOT VECTORISED: granval/sph/wcsph.hpp")
+                       PASS_REGULAR_EXPRESSION "NOT VECTORISED: granval/sph/operators/wcsph.hpp")
 endif()

@@ -1,5 +1,5 @@
 #include "granval/core/error.hpp"
-#include "granval/sph/case.hpp"
+#include "granval/sph/io/case.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // density rate of files written before it was stored reads as zero.
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
-#include "granval/sph/checkpoint.hpp"
+#include "granval/sph/io/checkpoint.hpp"
 
 #include <filesystem>
 #include <gtest/gtest.h>

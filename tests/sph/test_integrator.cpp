@@ -1,5 +1,5 @@
 // The integrator on ODEs with known solutions: second order, and bounded (symplectic) for oscillations.
-#include "granval/sph/integrator.hpp"
+#include "granval/sph/base/integrator.hpp"
 
 #include <array>
 #include <cmath>

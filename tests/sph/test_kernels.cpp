@@ -1,6 +1,6 @@
 // Every kernel, in float and double: normalised, gradient sums vanish on a lattice, compact support,
 // non-negative, and F(r) is (dW/dr)/r.
-#include "granval/sph/kernels.hpp"
+#include "granval/sph/base/kernels.hpp"
 
 #include <gtest/gtest.h>
 

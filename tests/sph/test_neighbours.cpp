@@ -1,4 +1,4 @@
-#include "granval/sph/neighbours.hpp"
+#include "granval/sph/base/neighbours.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // The water's pair loops (wcsph.hpp), which evaluate each fluid pair once and add it to both particles, and
 // the soil's momentum (soil_operators.hpp, which gathers), against a direct O(n^2) sum of the formulas their
 // comments state, and independent of the thread count.
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/soil_operators.hpp"
-#include "granval/sph/wcsph.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/operators/soil_operators.hpp"
+#include "granval/sph/operators/wcsph.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,7 +1,7 @@
 // The assembled dry-soil solver (soil_solver.hpp) on small states with known answers, and the soil case keys.
 #include "granval/core/error.hpp"
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/soil_solver.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/solvers/soil_solver.hpp"
 
 #include <algorithm>
 #include <cmath>

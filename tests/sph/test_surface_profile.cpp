@@ -1,4 +1,4 @@
-#include "granval/sph/surface_profile.hpp"
+#include "granval/sph/operators/surface_profile.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "granval/sph/tait.hpp"
+#include "granval/sph/models/tait.hpp"
 
 #include <gtest/gtest.h>
 

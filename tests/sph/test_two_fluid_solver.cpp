@@ -2,9 +2,9 @@
 // feels exactly its buoyant weight, the Darcy drag conserves momentum to round-off and relaxes the phases
 // without overshoot for any dt, a column behind its closed gate stays at rest, and the submerged case keys.
 #include "granval/core/error.hpp"
-#include "granval/sph/kernels.hpp"
+#include "granval/sph/base/kernels.hpp"
 #include "granval/sph/models/buoyancy.hpp"
-#include "granval/sph/two_fluid_solver.hpp"
+#include "granval/sph/solvers/two_fluid_solver.hpp"
 
 #include <algorithm>
 #include <array>

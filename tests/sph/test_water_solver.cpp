@@ -1,6 +1,6 @@
 // The assembled water solver on small cases with known answers.
-#include "granval/sph/kernels.hpp"
-#include "granval/sph/water_solver.hpp"
+#include "granval/sph/base/kernels.hpp"
+#include "granval/sph/solvers/water_solver.hpp"
 
 #include <algorithm>
 #include <array>

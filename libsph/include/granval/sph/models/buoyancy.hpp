@@ -14,7 +14,7 @@
 // exact only where the kernel's first moment is, i.e. not within a support of a wall or a free surface.
 // The fluid's reaction (+phi_s grad p) is part of the fluid's own momentum equation, which then reads
 // rho_l dv_l/dt = -phi_l grad p + ..., i.e. dv_l/dt = -grad p / rho~_l (two_fluid_solver.hpp).
-#include "granval/sph/vec.hpp"
+#include "granval/sph/base/vec.hpp"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 // with C_d from Darcy's law, Eq. (14), and the hydraulic conductivity k given or from Kozeny-Carman, Eq.
 // (15). The buoyancy part -phi_s grad p of Eq. (13) is not here: it needs the SPH pressure gradient.
 #include "granval/sph/models/validation.hpp"
-#include "granval/sph/vec.hpp"
+#include "granval/sph/base/vec.hpp"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Parameter checks shared by the physical models: a value outside its accepted range is a granval::Error
-// that names the case-file key, the value found and the range (STYLE.md, habit 7).
+// that names the case-file key, the value found and the range, so a user can mend the case file from the message alone.
 #include "granval/core/error.hpp"
 
 #include <iomanip>

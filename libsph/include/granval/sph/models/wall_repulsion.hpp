@@ -12,7 +12,7 @@
 // lowest soil layer stays at dx/2 above it; the water dragged below that layer sees less soil around it, so
 // its phi_l rises (0.46 -> 0.75) and its intrinsic density rho / phi_l and pressure FALL as it approaches the
 // wall. At dx = 2.5 mm such particles sank 4 mm into the floor and the left wall (water_loose, 0.13 s after
-// the release), where their pressure went to -3 kPa and beyond (docs/validation.md, "Session 9"). Grains
+// the release), where their pressure went to -3 kPa and beyond. Grains
 // and water at rest are untouched: in the lattice the nearest wall particle is dx away, and a flowing
 // particle must come within 0.3 dx of the wall surface before it feels the force.
 #include <algorithm>

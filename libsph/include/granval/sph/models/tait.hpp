@@ -1,7 +1,7 @@
 #pragma once
 // Tait equation of state for weakly compressible SPH: p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.
 // Monaghan (1994), J. Comput. Phys. 110, 399, Eq. (3.1); Batchelor (1967). For the mixture (Wang et al.
-// 2017, MODEL.md sec. 5) it acts on the intrinsic water density rho_l / phi_l.
+// 2017; docs/models.md sec. 5) it acts on the intrinsic water density rho_l / phi_l.
 #include <cmath>
 
 namespace granval::sph {

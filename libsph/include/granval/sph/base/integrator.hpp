@@ -29,7 +29,7 @@
 //     v*_{n+1}, within O(dt^2) of v_{n+1}; the pressure term does not depend on v. With the viscous limit
 //     binding (mu = 50-300 Pa s on the dam break) this is as stable as before.
 // ShiftedField below evaluates a rate at such a shifted state without touching the rate loops.
-#include "granval/sph/particles.hpp"
+#include "granval/sph/base/particles.hpp"
 
 #include <algorithm>
 #include <cassert>

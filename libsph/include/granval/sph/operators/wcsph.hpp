@@ -17,10 +17,10 @@
 // half the pair evaluations, rows of one colour in parallel, sums independent of the thread count); the
 // wall terms gather per fluid particle.
 #include "granval/sph/models/wall_repulsion.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/pair_blocks.hpp"
-#include "granval/sph/tait.hpp"
-#include "granval/sph/wall_boundary.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/pair_blocks.hpp"
+#include "granval/sph/models/tait.hpp"
+#include "granval/sph/operators/wall_boundary.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 // examines 9 support^2 of candidates against 6.25 support^2 for reach = 2, but in 3 ranges instead of 5,
 // and the vectorised loops run 1.5x faster on the longer ranges (docs/benchmarks.md). Cost O(N) per build.
 #include "granval/core/error.hpp"
-#include "granval/sph/particles.hpp"
+#include "granval/sph/base/particles.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/particles.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/particles.hpp"
 
 #include <filesystem>
 #include <map>

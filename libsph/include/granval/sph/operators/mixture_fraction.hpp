@@ -16,21 +16,20 @@
 // S_w the mixture volume next to wall particle w, summed over the initial water lattice x_j^0 (which tiles
 // the tank's mixture), so that the floor does not truncate the sums; both are continuous as soil comes and
 // goes (the plain Shepard average of the soil at the walls jumped from phi_k to 0 when the last soil particle
-// left, moving the phi_l of the water beside that wall by up to 0.07 in one step, docs/validation.md
-// "Session 8").
+// left, moving the phi_l of the water beside that wall by up to 0.07 in one step).
 //
-// Why the soil's sum and not the water's (sum_j V_j W_ij, the denominator until session 12): the water's own
+// Why the soil's sum and not the water's (sum_j V_j W_ij, an earlier denominator): the water's own
 // particle sits in that sum at W(0) wherever it is, while its soil partner (the lattices coincide at the
 // start) moves away from it, so phi_s fell as the square of a water particle's offset from the soil,
 // 0.47 phi_s (delta / h)^2 for the cubic spline at h = 1.2 dx; with a uniform offset of the lattices the
 // lattice sums' ripple, ~1e-3 at a quarter of dx, remained. With stiff water phi_l becomes pressure at
 // rho~ c0^2 / phi_l: 0.1 dx of offset lowered the pressure of a water particle by ~80 kPa at c0 = 133 m/s, a
 // potential that pushed pore water away from its soil; the water particle in the column's corner at the
-// floor ran into the corner and the noise spread from there (docs/validation.md "Session 12"). Acts on:
+// floor ran into the corner and the noise spread from there. Acts on:
 // water particles (phi_l) and tank walls (phi_w, chi_w); from: soil and walls. Per particle, so the callers'
 // loops run in parallel with any schedule.
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/pair_blocks.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/pair_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -64,20 +64,20 @@
 //   the time step is not limited by the drag (k = 5e-5 m/s in glycerine solution).
 // The gate holds the soil only; the water is at rest and hydrostatic on both of its sides before t = 0.
 #include "granval/core/error.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/integrator.hpp"
-#include "granval/sph/mixture_fraction.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/integrator.hpp"
+#include "granval/sph/operators/mixture_fraction.hpp"
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/models/darcy_drag.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/pairwise_drag.hpp"
-#include "granval/sph/pore_pressure.hpp"
-#include "granval/sph/pressure_fit.hpp"
-#include "granval/sph/setup.hpp"
-#include "granval/sph/soil_solver.hpp"
-#include "granval/sph/tait.hpp"
-#include "granval/sph/time_step.hpp"
-#include "granval/sph/wcsph.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/operators/pairwise_drag.hpp"
+#include "granval/sph/operators/pore_pressure.hpp"
+#include "granval/sph/operators/pressure_fit.hpp"
+#include "granval/sph/io/setup.hpp"
+#include "granval/sph/solvers/soil_solver.hpp"
+#include "granval/sph/models/tait.hpp"
+#include "granval/sph/base/time_step.hpp"
+#include "granval/sph/operators/wcsph.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -223,7 +223,7 @@ public:
     }
 
     /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that
-    /// of clear water at rest at the same depth (MODEL.md sec. 1).
+    /// of clear water at rest at the same depth (docs/models.md sec. 5).
     [[nodiscard]] Real excess_pressure(std::size_t i) const { return clear_water().excess(water_, i); }
 
     /// rho~_0 g (water_level - y): the pressure of clear water at rest at height y (Pa).

@@ -1,8 +1,8 @@
 #pragma once
-// Struct-of-arrays particle storage. One set per phase (fluid, wall; soil joins later); every field is a
+// Struct-of-arrays particle storage. One set per phase (fluid, wall, soil); every field is a
 // contiguous array so pair loops stream through memory. Sets are kept sorted by cell (see neighbours.hpp),
 // so `id` carries each particle's identity across reorderings.
-#include "granval/sph/vec.hpp"
+#include "granval/sph/base/vec.hpp"
 
 #include <algorithm>
 #include <array>
@@ -18,6 +18,10 @@ namespace granval::sph {
 /// loops do a few flops per particle, pair loops a few hundred).
 inline constexpr std::size_t kParallelThreshold = 4096;
 inline constexpr std::size_t kParallelPairThreshold = 256;
+
+/// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
+/// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
+inline constexpr std::size_t kSoilParallelThreshold = 2048;
 
 template <int Dim, class Real>
 struct ParticleSet {

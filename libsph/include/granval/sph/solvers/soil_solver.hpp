@@ -11,18 +11,18 @@
 // ghost velocity (no-slip, free-slip, or a frictional floor); the floor's share of a particle's wall force
 // is completed to Coulomb friction where it resists a slip less (coulomb_floor_friction).
 #include "granval/core/error.hpp"
-#include "granval/sph/case.hpp"
-#include "granval/sph/integrator.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/integrator.hpp"
 #include "granval/sph/models/artificial_stress.hpp"
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/models/side_wall_friction.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/setup.hpp"
-#include "granval/sph/soil_operators.hpp"
-#include "granval/sph/soil_state.hpp"
-#include "granval/sph/soil_wall_boundary.hpp"
-#include "granval/sph/time_step.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/io/setup.hpp"
+#include "granval/sph/operators/soil_operators.hpp"
+#include "granval/sph/solvers/soil_state.hpp"
+#include "granval/sph/operators/soil_wall_boundary.hpp"
+#include "granval/sph/base/time_step.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -88,7 +88,7 @@ public:
         state_ = {};
         const SoilSpec& s = case_.soil;
         const double dx = case_.dx;
-        // Effective (skeleton) stress from the weight, buoyant when submerged (MODEL.md sec. 2).
+        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 5).
         const double unit_weight =
             s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));

@@ -16,9 +16,8 @@
 // particle receives its impulses in the same order (even band first, then odd; within a band by soil
 // index) whatever the number of threads.
 #include "granval/sph/models/darcy_drag.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/soil_solver.hpp"
-#include "granval/sph/wcsph.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/operators/wcsph.hpp"
 
 #include <algorithm>
 #include <array>

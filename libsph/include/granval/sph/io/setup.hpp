@@ -2,10 +2,10 @@
 // Initial particles of a case: water on a square lattice, in hydrostatic equilibrium (density from the
 // Tait equation at the hydrostatic pressure, mass = density x dx^Dim), and the tank walls as `wall_layers`
 // layers of fixed particles below the floor and outside the side walls (corners filled).
-#include "granval/sph/case.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/particles.hpp"
-#include "granval/sph/tait.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/particles.hpp"
+#include "granval/sph/models/tait.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,13 +5,13 @@
 //   velocity -> acceleration (viscous terms on the predicted velocity) -> half kick.
 // Second order in time (integrator.hpp).
 // Physics lives in the model headers; this class only orders them.
-#include "granval/sph/case.hpp"
-#include "granval/sph/integrator.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/setup.hpp"
-#include "granval/sph/time_step.hpp"
-#include "granval/sph/wall_boundary.hpp"
-#include "granval/sph/wcsph.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/base/integrator.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/io/setup.hpp"
+#include "granval/sph/base/time_step.hpp"
+#include "granval/sph/operators/wall_boundary.hpp"
+#include "granval/sph/operators/wcsph.hpp"
 
 #include <algorithm>
 #include <array>

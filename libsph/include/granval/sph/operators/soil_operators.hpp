@@ -18,8 +18,8 @@
 // momentum cost five times the water's per particle (two-fluid step 1.16x faster in float,
 // docs/benchmarks.md).
 #include "granval/sph/models/stress.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/pair_blocks.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/pair_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,10 +27,6 @@
 #include <type_traits>
 
 namespace granval::sph {
-
-/// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
-/// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
-inline constexpr std::size_t kSoilParallelThreshold = 2048;
 
 /// Source arrays of the velocity gradient and continuity: positions, velocities (walls: the ghost velocity),
 /// mass and volume m / rho.

@@ -92,6 +92,10 @@ struct CaseSpec {
 /// for contradictions (a column that does not fit the tank, a dx that yields no or too many particles).
 CaseSpec resolve_case(const config::Config& cfg);
 
+/// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
+/// on a no-slip floor; 0 (none) on a free-slip floor without basal friction or with floor_friction off.
+[[nodiscard]] double floor_friction_coefficient(const SoilSpec& s);
+
 /// Automatic numerical sound speed: 10 x the free-fall speed sqrt(2 g H) of the highest water column,
 /// which keeps density fluctuations near 1 % (Monaghan 1994).
 double automatic_sound_speed(double gravity, double water_height);

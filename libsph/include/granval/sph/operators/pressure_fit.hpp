@@ -8,8 +8,8 @@
 // fit of a hydrostatic field is within 0.22 Pa/m of 9 810 Pa/m with and without the shift (test
 // InFloatTheColumnFeelsItsBuoyantWeight...). Acts on: one point; from: the given source sets.
 #include "granval/sph/models/buoyancy.hpp"
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/pair_blocks.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/pair_blocks.hpp"
 
 #include <cmath>
 #include <cstddef>

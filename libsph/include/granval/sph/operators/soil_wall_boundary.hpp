@@ -15,9 +15,8 @@
 // a no-slip floor (a rough base of the same grains is no weaker than the grains' own friction), where the
 // extrapolated stress resists the slip less; particles at the tension cut-off carry no stress and would
 // otherwise slide on the floor without friction (docs/models.md, docs/validation.md).
-#include "granval/sph/case.hpp"
 #include "granval/sph/models/stress.hpp"
-#include "granval/sph/neighbours.hpp"
+#include "granval/sph/base/neighbours.hpp"
 
 #include <algorithm>
 #include <array>
@@ -40,15 +39,6 @@ struct SoilWallCondition {
     std::int64_t gate_id0 = 0; ///< wall particles with id >= gate_id0 belong to the gate (facing -x)
     bool gate_free_slip = false; ///< the same for the gate's particles (gate.wall_condition)
 };
-
-/// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
-/// on a no-slip floor; 0 (none) on a free-slip floor without basal friction or with floor_friction off.
-[[nodiscard]] inline double floor_friction_coefficient(const SoilSpec& s) {
-    const double deg = std::numbers::pi / 180.0;
-    if (!s.floor_friction) return 0.0;
-    if (s.basal_friction > 0.0) return std::tan(s.basal_friction * deg);
-    return s.wall_condition == "free_slip" ? 0.0 : std::tan(s.friction_angle * deg);
-}
 
 /// Kinetic Coulomb friction of the floor (at rest) on one soil particle sliding at vx: (fx, fy) is the floor
 /// wall particles' share of its acceleration, fy > 0 the normal acceleration the floor gives (for a basal

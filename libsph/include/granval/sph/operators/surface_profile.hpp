@@ -7,7 +7,7 @@
 //   particle, which the collapse-duration measure read as motion). front: starting at the gate and walking in
 //   the flow direction through bins holding a particle centre, across gaps no longer than `max_gap`, the
 //   farthest particle edge x_p + dx/2 (x_p - dx/2 for flow towards -x).
-#include "granval/sph/particles.hpp"
+#include "granval/sph/base/particles.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,8 +7,8 @@
 //   volume V_w = dx^Dim: the wall must carry the same mass-to-volume ratio as the fluid next to it, or the
 //   p_i/rho_i^2 sum_j m_j grad W_ij part of the symmetric pressure gradient no longer vanishes at the wall
 //   (with m_w = rho0 V_w the first fluid layer of a 0.1 m deep tank loses 17 % of its support).
-#include "granval/sph/neighbours.hpp"
-#include "granval/sph/tait.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/models/tait.hpp"
 
 #include <algorithm>
 
