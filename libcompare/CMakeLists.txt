@@ -5,8 +5,6 @@ add_library(granval_compare
   src/metrics.cpp
   src/uncertainty.cpp
   src/compare.cpp
-  src/json.cpp
-  src/hash.cpp
   src/tolerances.cpp
   src/scores.cpp
   src/svg.cpp

@@ -6,7 +6,10 @@ add_library(granval_core
   src/profile_series.cpp
   src/collapse.cpp
   src/schema.cpp
-  src/validation_keys.cpp)
+  src/validation_keys.cpp
+  src/json.cpp
+  src/format.cpp
+  src/hash.cpp)
 add_library(granval::core ALIAS granval_core)
 target_include_directories(granval_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -3,6 +3,7 @@
 #include "granval/compare/metrics.hpp"
 #include "granval/core/collapse.hpp"
 #include "granval/core/error.hpp"
+#include "granval/core/format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,11 +15,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    return buf;
-}
+std::string fmt(double v) { return format_significant(v, 6); }
 
 } // namespace
 

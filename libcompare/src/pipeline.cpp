@@ -1,6 +1,6 @@
 #include "granval/compare/pipeline.hpp"
 
-#include "granval/compare/hash.hpp"
+#include "granval/core/hash.hpp"
 #include "granval/compare/report.hpp"
 #include "granval/compare/report_index.hpp"
 #include "granval/core/atomic_file.hpp"

@@ -1,5 +1,7 @@
 #include "granval/compare/svg.hpp"
 
+#include "granval/core/format.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -120,12 +122,10 @@ std::string escape(std::string_view text) {
 std::string format_number(double v, int significant) {
     if (!std::isfinite(v)) return std::isnan(v) ? "\u2014" : (v > 0 ? "inf" : "-inf");
     if (v == 0.0) return "0";
-    char buf[32];
     const double a = std::abs(v);
-    if (a >= 1e-3 && a < 1e6)
-        std::snprintf(buf, sizeof buf, "%.*g", significant, v);
-    else
-        std::snprintf(buf, sizeof buf, "%.*e", std::max(0, significant - 2), v);
+    if (a >= 1e-3 && a < 1e6) return format_significant(v, significant);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*e", std::max(0, significant - 2), v);
     return buf;
 }
 

@@ -175,16 +175,6 @@ void flatten(const toml::table& table, const std::string& prefix, std::vector<st
 
 } // namespace
 
-std::string format_real(double v) {
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    auto res = std::to_chars(buf, buf + sizeof buf, v);
-    std::string s(buf, res.ptr);
-    if (s.find_first_of(".en") == std::string::npos) s += ".0";
-    return s;
-}
-
 Schema& Schema::add(KeySpec spec) {
     if (find(spec.key)) throw Error("schema: key '" + spec.key + "' declared twice");
     keys_.push_back(std::move(spec));

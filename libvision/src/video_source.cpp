@@ -1,6 +1,7 @@
 #include "granval/vision/video_source.hpp"
 
 #include "granval/core/error.hpp"
+#include "granval/core/hash.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -185,34 +186,12 @@ void PrefetchingReader::recycle(cv::Mat&& frame) {
 }
 
 std::string content_hash(const std::filesystem::path& path) {
-    // FNV-1a over 64-bit little-endian words (the tail zero-padded): one multiply per 8 bytes, so hashing
-    // a clip costs a fraction of decoding it.
-    std::uint64_t h = 1469598103934665603ull;
-    std::uint64_t bytes = 0;
-    auto feed = [&](const std::filesystem::path& file) {
-        std::ifstream in(file, std::ios::binary);
-        std::vector<char> buf(1 << 20);
-        while (in) {
-            in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-            const auto n = static_cast<std::size_t>(in.gcount());
-            bytes += n;
-            for (std::size_t i = 0; i < n; i += 8) {
-                std::uint64_t w = 0;
-                for (std::size_t k = 0; k < 8 && i + k < n; ++k)
-                    w |= static_cast<std::uint64_t>(static_cast<unsigned char>(buf[i + k])) << (8 * k);
-                h ^= w;
-                h *= 1099511628211ull;
-            }
-        }
-    };
-    if (std::filesystem::is_directory(path))
-        for (const auto& f : numbered_images(path))
-            feed(f);
-    else
-        feed(path);
-    std::ostringstream out;
-    out << "fnv1a64w:" << std::hex << h << std::dec << " (" << bytes << " bytes)";
-    return out.str();
+    const std::vector<std::filesystem::path> files =
+        std::filesystem::is_directory(path) ? numbered_images(path) : std::vector<std::filesystem::path>{path};
+    std::uintmax_t bytes = 0;
+    for (const auto& f : files)
+        bytes += std::filesystem::file_size(f);
+    return "sha256:" + sha256_files(files) + " (" + std::to_string(bytes) + " bytes)";
 }
 
 } // namespace granval::vision

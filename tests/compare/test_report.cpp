@@ -1,5 +1,3 @@
-#include "granval/compare/hash.hpp"
-#include "granval/compare/json.hpp"
 #include "granval/compare/pipeline.hpp"
 #include "granval/compare/report.hpp"
 #include "granval/compare/report_index.hpp"
@@ -8,6 +6,7 @@
 #include "granval/compare/svg.hpp"
 #include "granval/compare/tolerances.hpp"
 #include "granval/core/error.hpp"
+#include "granval/core/hash.hpp"
 #include "granval/core/h5.hpp"
 #include "synthetic.hpp"
 #include "test_util.hpp"
@@ -64,30 +63,6 @@ struct Fixture {
 };
 
 } // namespace
-
-TEST(Json, RoundTripKeepsStructureAndWritesNaNAsNull) {
-    Json j = Json::object();
-    j["name"] = "a \"quoted\"\nline";
-    j["values"] = Json::numbers({1.0, 0.1, std::nan("")});
-    j["nested"]["flag"] = true;
-    const Json r = Json::parse(j.dump(2), "test");
-    EXPECT_EQ(r.at("name").string(), "a \"quoted\"\nline");
-    EXPECT_DOUBLE_EQ(r.at("values").items()[1].number(), 0.1);
-    EXPECT_TRUE(std::isnan(r.at("values").items()[2].number()));
-    EXPECT_TRUE(r.at("nested").at("flag").boolean());
-    EXPECT_NE(j.dump(0).find("null"), std::string::npos);
-    EXPECT_NE(error_of([] {
-                  Json::parse("{\"a\": [1, 2,]}", "bad.json");
-              }).find("bad.json: invalid JSON at line 1"),
-              std::string::npos);
-}
-
-TEST(Hash, Sha256KnownVectors) {
-    EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-    EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-    EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
-              "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
-}
 
 TEST(Svg, NiceTicksAndEscaping) {
     const auto t = svg::nice_ticks(0.0, 1.0, 5);
@@ -180,7 +155,7 @@ TEST(Report, CompareWritesAJudgedReportThatParsesBack) {
     }
     EXPECT_EQ(r.verdict(), "fail");
     EXPECT_EQ(r.inputs.size(), 3u);
-    EXPECT_EQ(r.inputs[0].sha256, sha256_file(f.exp));
+    EXPECT_EQ(r.inputs[0].sha256, granval::sha256_file(f.exp));
     EXPECT_FALSE(r.alignment.at("lag_fit").at("applied").boolean());
 
     // The page: self-contained, every figure, the scores table with pass and fail.
@@ -195,7 +170,7 @@ TEST(Report, CompareWritesAJudgedReportThatParsesBack) {
     EXPECT_NE(html.find("badge pass"), std::string::npos);
     EXPECT_NE(html.find("badge fail"), std::string::npos);
     EXPECT_NE(html.find("id=\"reproducibility\""), std::string::npos);
-    EXPECT_NE(html.find(sha256_file(f.exp)), std::string::npos);
+    EXPECT_NE(html.find(granval::sha256_file(f.exp)), std::string::npos);
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_EQ(html.find("src="), std::string::npos);
     EXPECT_EQ(html.find("href=\"http"), std::string::npos);

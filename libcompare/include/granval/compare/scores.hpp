@@ -1,7 +1,7 @@
 #pragma once
 // The scores of one comparison as a struct and as scores.json (schema in docs/compare.md, "scores.json").
 #include "granval/compare/compare.hpp"
-#include "granval/compare/json.hpp"
+#include "granval/core/json.hpp"
 #include "granval/compare/tolerances.hpp"
 
 #include <filesystem>

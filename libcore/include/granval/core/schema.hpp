@@ -3,6 +3,7 @@
 // unknown keys, wrong types and out-of-range values by name, command-line overrides, and the resolved
 // configuration written back as TOML. The schema also generates docs/cases.md, so the documentation cannot
 // drift from the code.
+#include "granval/core/format.hpp"
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -80,7 +81,7 @@ Config parse(const Schema& schema, std::string_view toml_text, const std::string
 /// Reads the case file at `path` (missing or unreadable: an error naming it) and parses it.
 Config load(const Schema& schema, const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
-/// Shortest text that reads back to the same double ("0.1", "1e-05", "2.0").
-std::string format_real(double v);
+/// Case files print numbers with the shared formatter (format.hpp): shortest text that reads back exactly.
+using granval::format_real;
 
 } // namespace granval::config

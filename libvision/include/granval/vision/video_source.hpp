@@ -81,7 +81,7 @@ private:
     std::thread thread_;
 };
 
-/// Hash of a file's content (FNV-1a 64 over its 64-bit words; for a folder over its images in order), as hex:
+/// SHA-256 of a file's content (for a folder, of its images in order) and its size, "sha256:HEX (N bytes)":
 /// provenance that identifies the footage a result came from.
 std::string content_hash(const std::filesystem::path& path);
 

@@ -2,20 +2,15 @@
 // Parameter checks shared by the physical models: a value outside its accepted range is a granval::Error
 // that names the case-file key, the value found and the range, so a user can mend the case file from the message alone.
 #include "granval/core/error.hpp"
+#include "granval/core/format.hpp"
 
-#include <iomanip>
-#include <sstream>
 #include <string>
 #include <string_view>
 
 namespace granval::sph::detail {
 
 /// A value as the messages print it: up to 8 significant digits, no trailing zeros.
-inline std::string format_number(double value) {
-    std::ostringstream os;
-    os << std::setprecision(8) << value;
-    return os.str();
-}
+inline std::string format_number(double value) { return format_significant(value, 8); }
 
 /// Throws granval::Error "KEY = VALUE UNIT is outside the accepted range RANGE" unless `ok`.
 inline void require(bool ok, std::string_view key, double value, std::string_view unit,

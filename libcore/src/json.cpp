@@ -1,4 +1,4 @@
-#include "granval/compare/json.hpp"
+#include "granval/core/json.hpp"
 
 #include "granval/core/error.hpp"
 
@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <limits>
 
-namespace granval::compare {
+namespace granval {
 
 Json Json::numbers(const std::vector<double>& v) {
     Array a;
@@ -302,4 +302,4 @@ Json Json::parse(std::string_view text, const std::string& where) {
     return v;
 }
 
-} // namespace granval::compare
+} // namespace granval

@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-namespace granval::compare {
+namespace granval {
 
 class Json {
 public:
@@ -68,4 +68,4 @@ private:
 /// Escapes text for a JSON string literal (without the quotes).
 std::string json_escape(std::string_view s);
 
-} // namespace granval::compare
+} // namespace granval

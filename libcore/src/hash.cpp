@@ -1,4 +1,4 @@
-#include "granval/compare/hash.hpp"
+#include "granval/core/hash.hpp"
 
 #include "granval/core/error.hpp"
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <vector>
 
-namespace granval::compare {
+namespace granval {
 namespace {
 
 constexpr std::array<std::uint32_t, 64> kK = {
@@ -89,16 +89,20 @@ std::string sha256_hex(std::string_view bytes) {
     return s.hex();
 }
 
-std::string sha256_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error("cannot read '" + path.string() + "' to hash it");
+std::string sha256_files(const std::vector<std::filesystem::path>& paths) {
     Sha256 s;
     std::vector<char> buf(1 << 16);
-    while (in) {
-        in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        s.update(reinterpret_cast<const unsigned char*>(buf.data()), static_cast<std::size_t>(in.gcount()));
+    for (const auto& path : paths) {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error("cannot read '" + path.string() + "' to hash it");
+        while (in) {
+            in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+            s.update(reinterpret_cast<const unsigned char*>(buf.data()), static_cast<std::size_t>(in.gcount()));
+        }
     }
     return s.hex();
 }
 
-} // namespace granval::compare
+std::string sha256_file(const std::filesystem::path& path) { return sha256_files({path}); }
+
+} // namespace granval
