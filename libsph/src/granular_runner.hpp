@@ -165,12 +165,11 @@ public: // the time loop's callbacks
             particle_steps_rate(solver_.steps() - steps_at_start, sum.particles, wall - wall_before);
         double duration = std::nan("");
         CollapseDurationOptions copt;
-        std::string thickness;
+        std::optional<ProfileSeries> ps_final;
         if (profiles_.t.size() >= 2) {
-            const ProfileSeries ps = profiles();
-            write_profile_series(opt_.out_dir / "profiles.h5", ps);
-            thickness = thickness_json(ps);
-            const CollapseDuration cd = collapse_duration(ps, copt);
+            ps_final = profiles();
+            write_profile_series(opt_.out_dir / "profiles.h5", *ps_final);
+            const CollapseDuration cd = collapse_duration(*ps_final, copt);
             duration = cd.duration;
             // The running change measure of the duration into diagnostics (NaN where t + interval is past the
             // end).
@@ -183,58 +182,49 @@ public: // the time loop's callbacks
         const double front = profiles_.front.empty() ? std::nan("") : profiles_.front.back();
         const double hfinal = diagnostics_.rows.empty() ? std::nan("") : diagnostics_.rows.back()[6];
         const double L0 = spec_.soil.column_length;
-        auto num = [](double v) { return std::isfinite(v) ? config::format_real(v) : std::string("null"); };
-        std::ostringstream js;
-        js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
-           << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"phase\": \"soil\",\n"
-           << "  \"submerged\": " << (kTwoFluid ? "true" : "false") << ",\n  \"steps\": " << sum.steps
-           << ",\n"
-           << "  \"time\": " << config::format_real(sum.time)
-           << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
-           << ",\n  \"wall_time\": " << config::format_real(wall)
-           << ",\n  \"soil_particles\": " << solver_.soil().size()
-           << ",\n  \"wall_particles\": " << solver_.wall().size() << water_json()
-           << ",\n  \"threads\": " << omp_get_max_threads()
-           << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
-           << ",\n  \"collapse_duration\": " << num(duration)
-           << ",\n  \"collapse_threshold\": " << config::format_real(copt.threshold)
-           << ",\n  \"collapse_interval\": " << config::format_real(copt.interval)
-           << ",\n  \"collapse_min_quiet\": " << config::format_real(copt.min_quiet)
-           << ",\n  \"aspect_ratio\": " << config::format_real(spec_.soil.column_height / L0)
-           << ",\n  \"final_front\": " << num(front)
-           << ",\n  \"runout\": " << num((front - spec_.gate_x) / L0)
-           << ",\n  \"final_height\": " << num(hfinal / L0) << thickness << ",\n  \"precision\": \""
-           << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \""
-           << GRANVAL_VERSION << "\"\n}\n";
-        write_text_atomic(opt_.out_dir / "run.json", js.str());
-        return sum;
-    }
-
-    /// run.json's front_thickness and runout_at_thickness (output.front_thickness > 0): the final deposit's
-    /// edge where it thins to that thickness, gaps of at most 2 dx as the contract's front.
-    std::string thickness_json(const ProfileSeries& ps) const {
-        if (!(spec_.front_thickness > 0.0)) return {};
-        const double edge = front_at_thickness(ps, ps.nt() - 1, spec_.front_thickness, 2.0 * spec_.dx);
-        const double r = (edge - spec_.gate_x) / spec_.soil.column_length;
-        return ",\n  \"front_thickness\": " + config::format_real(spec_.front_thickness) +
-               ",\n  \"runout_at_thickness\": " +
-               (std::isfinite(r) ? config::format_real(r) : std::string("null"));
-    }
-
-    /// run.json entries of the pore water (submerged cases).
-    std::string water_json() const {
+        Json js = Json::object();
+        js["status"] = status;
+        js["message"] = message;
+        js["case"] = spec_.name;
+        js["phase"] = "soil";
+        js["submerged"] = kTwoFluid;
+        js["steps"] = sum.steps;
+        js["time"] = sum.time;
+        js["end_time"] = spec_.end_time;
+        js["wall_time"] = wall;
+        js["soil_particles"] = solver_.soil().size();
+        js["wall_particles"] = solver_.wall().size();
         if constexpr (kTwoFluid) {
-            std::ostringstream o;
-            o << ",\n  \"water_particles\": " << solver_.water().size()
-              << ",\n  \"hydraulic_conductivity\": " << config::format_real(spec_.pore.hydraulic_conductivity)
-              << ",\n  \"hydraulic_conductivity_from\": \""
-              << (spec_.pore.kozeny_carman ? "kozeny_carman" : "case")
-              << "\",\n  \"sound_speed\": " << config::format_real(spec_.sound_speed)
-              << ",\n  \"soil_substeps\": " << spec_.soil_substeps
-              << ",\n  \"soil_steps\": " << solver_.soil_solver().steps();
-            return o.str();
+            js["water_particles"] = solver_.water().size();
+            js["hydraulic_conductivity"] = spec_.pore.hydraulic_conductivity;
+            js["hydraulic_conductivity_from"] = spec_.pore.kozeny_carman ? "kozeny_carman" : "case";
+            js["sound_speed"] = spec_.sound_speed;
+            js["soil_substeps"] = spec_.soil_substeps;
+            js["soil_steps"] = solver_.soil_solver().steps();
         }
-        return {};
+        js["threads"] = omp_get_max_threads();
+        js["particle_steps_per_second"] = sum.particle_steps_per_second;
+        js["collapse_duration"] = duration;
+        js["collapse_threshold"] = copt.threshold;
+        js["collapse_interval"] = copt.interval;
+        js["collapse_min_quiet"] = copt.min_quiet;
+        js["aspect_ratio"] = spec_.soil.column_height / L0;
+        js["final_front"] = front;
+        js["runout"] = (front - spec_.gate_x) / L0;
+        js["final_height"] = hfinal / L0;
+        if (spec_.front_thickness > 0.0 && ps_final) {
+            // The final deposit's edge where it thins to that thickness, gaps of at most 2 dx as the contract's
+            // front.
+            const double edge =
+                front_at_thickness(*ps_final, ps_final->nt() - 1, spec_.front_thickness, 2.0 * spec_.dx);
+            js["front_thickness"] = spec_.front_thickness;
+            js["runout_at_thickness"] = (edge - spec_.gate_x) / L0;
+        }
+        js["precision"] = spec_.precision;
+        js["kernel"] = Kernel::name;
+        js["version"] = GRANVAL_VERSION;
+        write_text_atomic(opt_.out_dir / "run.json", js.dump(2) + "\n");
+        return sum;
     }
 
     const config::Config& cfg_;

@@ -5,6 +5,7 @@
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/collapse.hpp"
 #include "granval/core/error.hpp"
+#include "granval/core/json.hpp"
 #include "granval/core/profile_series.hpp"
 #include "granval/sph/io/checkpoint.hpp"
 #include "granval/sph/base/kernels.hpp"
@@ -53,19 +54,6 @@ private:
     void (*old_int_)(int);
     void (*old_term_)(int);
 };
-
-std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') o += '\\';
-        if (c == '\n') {
-            o += "\\n";
-            continue;
-        }
-        o += c;
-    }
-    return o;
-}
 
 /// The profile series of a run, one surface profile per output, shared by both runners: the camera's view of
 /// the phase that makes the surface (water, or soil), on the x grid of the case (docs/formats.md).

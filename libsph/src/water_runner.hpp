@@ -118,21 +118,23 @@ public: // the time loop's callbacks
             write_profile_series(opt_.out_dir / "profiles.h5", ps);
             duration = collapse_duration(ps).duration;
         }
-        std::ostringstream js;
-        js << "{\n  \"status\": \"" << status << "\",\n  \"message\": \"" << json_escape(message) << "\",\n"
-           << "  \"case\": \"" << json_escape(spec_.name) << "\",\n  \"steps\": " << sum.steps << ",\n"
-           << "  \"time\": " << config::format_real(sum.time)
-           << ",\n  \"end_time\": " << config::format_real(spec_.end_time)
-           << ",\n  \"wall_time\": " << config::format_real(wall)
-           << ",\n  \"fluid_particles\": " << sum.particles
-           << ",\n  \"wall_particles\": " << solver_.wall().size()
-           << ",\n  \"threads\": " << omp_get_max_threads()
-           << ",\n  \"particle_steps_per_second\": " << config::format_real(sum.particle_steps_per_second)
-           << ",\n  \"collapse_duration\": "
-           << (std::isfinite(duration) ? config::format_real(duration) : "null") << ",\n  \"precision\": \""
-           << spec_.precision << "\",\n  \"kernel\": \"" << Kernel::name << "\",\n  \"version\": \""
-           << GRANVAL_VERSION << "\"\n}\n";
-        write_text_atomic(opt_.out_dir / "run.json", js.str());
+        Json js = Json::object();
+        js["status"] = status;
+        js["message"] = message;
+        js["case"] = spec_.name;
+        js["steps"] = sum.steps;
+        js["time"] = sum.time;
+        js["end_time"] = spec_.end_time;
+        js["wall_time"] = wall;
+        js["fluid_particles"] = sum.particles;
+        js["wall_particles"] = solver_.wall().size();
+        js["threads"] = omp_get_max_threads();
+        js["particle_steps_per_second"] = sum.particle_steps_per_second;
+        js["collapse_duration"] = duration;
+        js["precision"] = spec_.precision;
+        js["kernel"] = Kernel::name;
+        js["version"] = GRANVAL_VERSION;
+        write_text_atomic(opt_.out_dir / "run.json", js.dump(2) + "\n");
         return sum;
     }
 
