@@ -102,9 +102,8 @@ public:
                           static_cast<Real>(static_cast<double>(bulk_density_) * dx * dx), id++);
                 const Tensor geo = model_.geostatic_stress(static_cast<Real>(s.column_height - y),
                                                            static_cast<Real>(unit_weight));
-                state_.stress.push_back(model_.regularise(geo, model_.friction_angle).stress);
-                state_.plastic_strain.push_back(0);
-                state_.solid_fraction.push_back(static_cast<Real>(s.solid_fraction));
+                state_.append(model_.regularise(geo, model_.friction_angle).stress, Real(0),
+                              static_cast<Real>(s.solid_fraction));
             }
         // Tank walls: lattice points outside [0, L] x [0, H_wall] within wall_layers spacings.
         const int layers = case_.wall_layers;
@@ -254,23 +253,12 @@ public:
         ck.sets.push_back(wall_);
         ck.sets.back().name = "soil_wall";
         const std::size_t n = soil_.size();
-        std::array<std::vector<double>, 4> sig;
-        for (auto& c : sig)
-            c.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            sig[0][i] = static_cast<double>(state_.stress[i].xx);
-            sig[1][i] = static_cast<double>(state_.stress[i].yy);
-            sig[2][i] = static_cast<double>(state_.stress[i].zz);
-            sig[3][i] = static_cast<double>(state_.stress[i].xy);
-        }
-        ck.fields["soil_stress_xx"] = sig[0];
-        ck.fields["soil_stress_yy"] = sig[1];
-        ck.fields["soil_stress_zz"] = sig[2];
-        ck.fields["soil_stress_xy"] = sig[3];
-        ck.fields["soil_plastic_strain"] =
-            std::vector<double>(state_.plastic_strain.begin(), state_.plastic_strain.end());
-        ck.fields["soil_solid_fraction"] =
-            std::vector<double>(state_.solid_fraction.begin(), state_.solid_fraction.end());
+        SoilState<Real>::for_each_scalar(state_, [&](const char* name, auto component) {
+            std::vector<double>& out = ck.fields[name];
+            out.resize(n);
+            for (std::size_t i = 0; i < n; ++i)
+                out[i] = static_cast<double>(component(i));
+        });
         for (int d = 0; d < Dim; ++d)
             ck.fields["soil_external_a" + std::to_string(d)] =
                 std::vector<double>(external_a_[d].begin(), external_a_[d].end());
@@ -298,16 +286,13 @@ public:
         wall_ = set_named("soil_wall");
         wall_.name = "wall";
         const std::size_t n = soil_.size();
-        const auto &xx = field("soil_stress_xx", n), &yy = field("soil_stress_yy", n),
-                   &zz = field("soil_stress_zz", n), &xy = field("soil_stress_xy", n),
-                   &ep = field("soil_plastic_strain", n), &phi = field("soil_solid_fraction", n);
         state_ = {};
-        for (std::size_t i = 0; i < n; ++i) {
-            state_.stress.push_back({static_cast<Real>(xx[i]), static_cast<Real>(yy[i]),
-                                     static_cast<Real>(zz[i]), static_cast<Real>(xy[i])});
-            state_.plastic_strain.push_back(static_cast<Real>(ep[i]));
-            state_.solid_fraction.push_back(static_cast<Real>(phi[i]));
-        }
+        state_.resize(n);
+        SoilState<Real>::for_each_scalar(state_, [&](const char* name, auto component) {
+            const std::vector<double>& in = field(name, n);
+            for (std::size_t i = 0; i < n; ++i)
+                component(i) = static_cast<Real>(in[i]);
+        });
         for (int d = 0; d < Dim; ++d) {
             const auto it = ck.fields.find("soil_external_a" + std::to_string(d));
             external_a_[d].clear();
@@ -365,9 +350,7 @@ private:
         soil_cells_.build(grid_, soil_);
         if (before == soil_.id) return;
         const std::vector<std::size_t> from = old_index_by_id(before, soil_.id);
-        state_.stress = gathered(state_.stress, from);
-        state_.plastic_strain = gathered(state_.plastic_strain, from);
-        state_.solid_fraction = gathered(state_.solid_fraction, from);
+        state_.for_each_array([&from](auto& a) { a = gathered(a, from); });
         if (!external_a_[0].empty())
             for (int d = 0; d < Dim; ++d)
                 external_a_[d] = gathered(external_a_[d], from);

@@ -10,12 +10,46 @@
 
 namespace granval::sph {
 
-/// Per-particle soil state that travels with the particles when the set is reordered.
+/// Per-particle soil state that travels with the particles when the set is reordered. The fields are listed
+/// once, in append(), for_each_array() and for_each_scalar(), which initialisation, reordering, checkpoint
+/// save and restore use, so that a new state variable is not forgotten by one of them.
 template <class Real>
 struct SoilState {
     std::vector<SymTensor<2, Real>> stress; ///< Pa, tension positive
     std::vector<Real> plastic_strain;       ///< accumulated plastic shear strain sqrt(J2(eps_p)), -
     std::vector<Real> solid_fraction;       ///< phi_s, the dilatancy state (constant for a fixed psi)
+
+    [[nodiscard]] std::size_t size() const { return stress.size(); }
+
+    void append(const SymTensor<2, Real>& sigma, Real eps_p, Real phi_s) {
+        stress.push_back(sigma);
+        plastic_strain.push_back(eps_p);
+        solid_fraction.push_back(phi_s);
+    }
+
+    void resize(std::size_t n) {
+        for_each_array([n](auto& a) { a.resize(n); });
+    }
+
+    /// f(array) for each per-particle array.
+    template <class F>
+    void for_each_array(F&& f) {
+        f(stress);
+        f(plastic_strain);
+        f(solid_fraction);
+    }
+
+    /// f(name, component) for each scalar component, named as checkpoints store it; component(i) is a
+    /// reference to particle i's value (const when the state is).
+    template <class Self, class F>
+    static void for_each_scalar(Self& s, F&& f) {
+        f("soil_stress_xx", [&s](std::size_t i) -> auto& { return s.stress[i].xx; });
+        f("soil_stress_yy", [&s](std::size_t i) -> auto& { return s.stress[i].yy; });
+        f("soil_stress_zz", [&s](std::size_t i) -> auto& { return s.stress[i].zz; });
+        f("soil_stress_xy", [&s](std::size_t i) -> auto& { return s.stress[i].xy; });
+        f("soil_plastic_strain", [&s](std::size_t i) -> auto& { return s.plastic_strain[i]; });
+        f("soil_solid_fraction", [&s](std::size_t i) -> auto& { return s.solid_fraction[i]; });
+    }
 };
 
 /// For each particle of the new order (ids `after`), its index in the old order (ids `before`); the same
