@@ -47,6 +47,7 @@ add_subdirectory(libcore)
 add_subdirectory(libsph)
 add_subdirectory(libvision)
 add_subdirectory(libcompare)
+add_subdirectory(libstudy)
 add_subdirectory(apps)
 
 option(GRANVAL_BUILD_BENCHMARKS "Build the benchmark programs (bench/)" ON)

@@ -9,5 +9,5 @@ add_executable(granval
   cmd_report.cpp
   cmd_validate.cpp
   cmd_sweep.cpp)
-target_link_libraries(granval PRIVATE granval::sph granval::vision granval::compare granval::core CLI11::CLI11 granval_warnings
+target_link_libraries(granval PRIVATE granval::sph granval::vision granval::compare granval::study granval::core CLI11::CLI11 granval_warnings
   granval_optim)

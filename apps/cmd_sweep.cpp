@@ -2,8 +2,8 @@
 // of parameter values, each run simulated and compared in a child process, the scores tabulated for
 // calibration. Runs already complete are skipped; under mpirun every rank takes its share of the runs.
 #include "commands.hpp"
-#include "granval/compare/process.hpp"
-#include "granval/compare/sweep.hpp"
+#include "granval/study/process.hpp"
+#include "granval/study/sweep.hpp"
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
@@ -52,23 +52,23 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_flag("--table-only", args->table_only, "only rewrite sweep.csv from the runs present");
     cmd->callback([args] {
         const Args& a = *args;
-        std::vector<compare::SweepParameter> params;
+        std::vector<study::SweepParameter> params;
         for (const std::string& p : a.params)
-            params.push_back(compare::parse_sweep_parameter(p));
-        const auto runs = a.list ? compare::expand_list(params) : compare::expand_grid(params);
+            params.push_back(study::parse_sweep_parameter(p));
+        const auto runs = a.list ? study::expand_list(params) : study::expand_grid(params);
         const fs::path out = a.out;
         std::vector<std::string> names;
         for (std::size_t i = 0; i < runs.size(); ++i)
-            names.push_back(compare::run_name(i, runs[i]));
-        const compare::RankShare share = compare::rank_share_from_env();
-        const std::string self = compare::self_executable().string();
+            names.push_back(study::run_name(i, runs[i]));
+        const study::RankShare share = study::rank_share_from_env();
+        const std::string self = study::self_executable().string();
 
         if (!a.table_only) {
             if (!fs::exists(a.case_file)) throw Error("case file '" + a.case_file + "' does not exist");
             if (!fs::exists(a.experiment)) throw Error("experiment '" + a.experiment + "' does not exist");
-            std::vector<compare::Job> jobs;
-            for (std::size_t i : compare::share_of(runs.size(), share)) {
-                compare::Job job{names[i], out / names[i], {}};
+            std::vector<study::Job> jobs;
+            for (std::size_t i : study::share_of(runs.size(), share)) {
+                study::Job job{names[i], out / names[i], {}};
                 std::vector<std::string> sim{
                     self, "simulate", a.case_file, "--out", (job.dir / "simulation").string(), "--quiet"};
                 for (const std::string& s : a.sets)
@@ -88,9 +88,9 @@ void add_sweep_command(CLI::App& app) {
             if (a.dry_run) {
                 std::cout << "rank " << share.rank << " of " << share.size << ": " << jobs.size() << " of "
                           << runs.size() << " runs\n";
-                for (const compare::Job& j : jobs) {
+                for (const study::Job& j : jobs) {
                     std::cout << j.name
-                              << (fs::exists(j.dir / compare::kCompleteMarker) ? " (complete, skipped)" : "")
+                              << (fs::exists(j.dir / study::kCompleteMarker) ? " (complete, skipped)" : "")
                               << "\n";
                     for (const auto& step : j.steps) {
                         std::cout << "  ";
@@ -107,10 +107,10 @@ void add_sweep_command(CLI::App& app) {
             if (!std::getenv(
                     "OMP_NUM_THREADS")) // split the cores between the runs instead of oversubscribing
                 setenv("OMP_NUM_THREADS", std::to_string(std::max(1u, cores / parallel)).c_str(), 1);
-            const auto outcomes = compare::run_jobs(jobs, parallel, &std::cerr);
+            const auto outcomes = study::run_jobs(jobs, parallel, &std::cerr);
             std::size_t failed = 0;
             for (const auto& o : outcomes)
-                failed += o.state == compare::JobState::failed;
+                failed += o.state == study::JobState::failed;
             if (share.rank != 0) {
                 if (failed)
                     throw Error(std::to_string(failed) + " run(s) of rank " + std::to_string(share.rank) +
@@ -121,8 +121,8 @@ void add_sweep_command(CLI::App& app) {
             const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(a.wait);
             auto all_marked = [&] {
                 for (const std::string& n : names)
-                    if (!fs::exists(out / n / compare::kCompleteMarker) &&
-                        !fs::exists(out / n / compare::kFailedMarker))
+                    if (!fs::exists(out / n / study::kCompleteMarker) &&
+                        !fs::exists(out / n / study::kFailedMarker))
                         return false;
                 return true;
             };
@@ -130,12 +130,12 @@ void add_sweep_command(CLI::App& app) {
                 std::this_thread::sleep_for(std::chrono::seconds(2));
         }
         ensure_writable_directory(out);
-        const std::string table = compare::sweep_table_csv(names, out, runs);
+        const std::string table = study::sweep_table_csv(names, out, runs);
         write_text_atomic(out / "sweep.csv", table);
         std::cout << table << "table: " << (out / "sweep.csv").string() << "\n";
         std::size_t failed = 0;
         for (const std::string& n : names)
-            failed += fs::exists(out / n / compare::kFailedMarker);
+            failed += fs::exists(out / n / study::kFailedMarker);
         if (failed)
             throw Error(std::to_string(failed) + " of " + std::to_string(names.size()) +
                         " runs failed; each failed folder keeps its log.txt and .failed");

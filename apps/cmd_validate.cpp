@@ -3,7 +3,7 @@
 // data/validation/default.toml (a paper case at a coarse resolution against a bundled footage sample).
 #include "commands.hpp"
 #include "granval/compare/pipeline.hpp"
-#include "granval/compare/process.hpp"
+#include "granval/study/process.hpp"
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
@@ -18,7 +18,7 @@ namespace {
 // The repository root: the nearest folder above the working directory, then above the executable, holding
 // data/validation/default.toml.
 fs::path find_project_root() {
-    for (fs::path start : {fs::current_path(), compare::self_executable().parent_path()})
+    for (fs::path start : {fs::current_path(), study::self_executable().parent_path()})
         for (fs::path p = fs::absolute(start); !p.empty(); p = p.parent_path()) {
             if (fs::exists(p / "data" / "validation" / "default.toml")) return p;
             if (p == p.root_path()) break;
@@ -36,7 +36,7 @@ std::string required_string(const toml::table& t, const char* key, const fs::pat
 
 void run_step(const std::string& what, const std::vector<std::string>& argv, const fs::path& log) {
     std::cerr << "granval validate: " << what << " (log: " << log.string() << ")\n";
-    const int rc = compare::run_command(argv, log);
+    const int rc = study::run_command(argv, log);
     if (rc != 0)
         throw Error(what + " failed with exit status " + std::to_string(rc) + "; see " + log.string());
 }
@@ -101,7 +101,7 @@ void add_validate_command(CLI::App& app) {
         const std::string name = fs::path(a.case_file).stem().string();
         const fs::path out = a.out.empty() ? fs::path(a.reports) / name : fs::path(a.out);
         ensure_writable_directory(out / "logs");
-        const std::string self = compare::self_executable().string();
+        const std::string self = study::self_executable().string();
 
         fs::path sim_dir = a.simulation;
         if (sim_dir.empty()) {

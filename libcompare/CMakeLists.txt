@@ -1,5 +1,5 @@
-# granval::compare: alignment, metrics, uncertainty, scores, the HTML/SVG report and the orchestration of
-# validate and sweep. Testable without the command line.
+# granval::compare: alignment, metrics, uncertainty, scores and the HTML/SVG report (`granval compare` as one
+# library call). Testable without the command line.
 add_library(granval_compare
   src/align.cpp
   src/metrics.cpp
@@ -10,8 +10,6 @@ add_library(granval_compare
   src/svg.cpp
   src/report.cpp
   src/report_index.cpp
-  src/process.cpp
-  src/sweep.cpp
   src/pipeline.cpp
   src/snapshots.cpp)
 add_library(granval::compare ALIAS granval_compare)

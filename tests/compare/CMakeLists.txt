@@ -1,4 +1,4 @@
-granval_unit_test(test_compare test_metrics.cpp test_align.cpp test_uncertainty.cpp test_report.cpp test_process.cpp)
+granval_unit_test(test_compare test_metrics.cpp test_align.cpp test_uncertainty.cpp test_report.cpp)
 target_link_libraries(test_compare PRIVATE granval::compare)
 target_compile_definitions(test_compare PRIVATE GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -2,14 +2,14 @@
 // Parameter sweeps for calibration: one case over a list or a grid of case-key values, each run simulated and
 // compared, the scores tabulated. The scheduling (skip what is done, parallel children, MPI share) is
 // run_jobs() in process.hpp; this header is the parameter side and the table.
-#include "granval/compare/process.hpp"
+#include "granval/study/process.hpp"
 
 #include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
-namespace granval::compare {
+namespace granval::study {
 
 struct SweepParameter {
     std::string key;                 ///< case key, "section.name"
@@ -37,4 +37,4 @@ std::string sweep_table_csv(const std::vector<std::string>& run_dirs_relative,
                             const std::filesystem::path& sweep_dir,
                             const std::vector<std::vector<std::string>>& overrides);
 
-} // namespace granval::compare
+} // namespace granval::study

@@ -1,4 +1,4 @@
-#include "granval/compare/sweep.hpp"
+#include "granval/study/sweep.hpp"
 
 #include "granval/compare/scores.hpp"
 #include "granval/compare/tolerances.hpp"
@@ -10,7 +10,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace granval::compare {
+namespace granval::study {
 namespace fs = std::filesystem;
 namespace {
 
@@ -127,7 +127,7 @@ std::string sweep_table_csv(const std::vector<std::string>& run_dirs, const fs::
     if (!overrides.empty())
         for (const std::string& o : overrides.front())
             keys.push_back(o.substr(0, o.find('=')));
-    std::vector<std::string> metrics = judged_metrics();
+    std::vector<std::string> metrics = compare::judged_metrics();
     for (const char* extra : {"final_runout_sim", "final_height_sim", "collapse_duration_sim"})
         metrics.emplace_back(extra);
     std::ostringstream o;
@@ -150,10 +150,10 @@ std::string sweep_table_csv(const std::vector<std::string>& run_dirs, const fs::
         const fs::path scores = dir / "compare" / "scores.json";
         if (state == "complete" && fs::exists(scores)) {
             try {
-                const Scores s = read_scores(scores);
+                const compare::Scores s = compare::read_scores(scores);
                 o << ',' << s.verdict();
                 for (const std::string& m : metrics) {
-                    const ScoreEntry* e = s.find(m);
+                    const compare::ScoreEntry* e = s.find(m);
                     o << ',' << (e ? config::format_real(e->value) : "");
                 }
             } catch (const Error& e) {
@@ -171,4 +171,4 @@ std::string sweep_table_csv(const std::vector<std::string>& run_dirs, const fs::
     return o.str();
 }
 
-} // namespace granval::compare
+} // namespace granval::study

@@ -1,4 +1,4 @@
-#include "granval/compare/process.hpp"
+#include "granval/study/process.hpp"
 
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace granval::compare {
+namespace granval::study {
 namespace fs = std::filesystem;
 namespace {
 
@@ -176,4 +176,4 @@ std::vector<std::size_t> share_of(std::size_t n, RankShare s) {
     return idx;
 }
 
-} // namespace granval::compare
+} // namespace granval::study

@@ -1,5 +1,5 @@
-#include "granval/compare/process.hpp"
-#include "granval/compare/sweep.hpp"
+#include "granval/study/process.hpp"
+#include "granval/study/sweep.hpp"
 #include "granval/core/error.hpp"
 #include "test_util.hpp"
 
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 
-using namespace granval::compare;
+using namespace granval::study;
 namespace fs = std::filesystem;
 using granval::compare::testing::fresh_dir;
 

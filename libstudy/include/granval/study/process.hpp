@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace granval::compare {
+namespace granval::study {
 
 /// The running executable (/proc/self/exe), to start subcommands of the same build.
 std::filesystem::path self_executable();
@@ -53,4 +53,4 @@ RankShare rank_share_from_env();
 /// Indices in [0, n) this rank takes: i with i % size == rank.
 std::vector<std::size_t> share_of(std::size_t n, RankShare share);
 
-} // namespace granval::compare
+} // namespace granval::study
