@@ -12,6 +12,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 1.10 REQUIRED COMPONENTS C)
@@ -49,6 +50,33 @@ add_subdirectory(libvision)
 add_subdirectory(libcompare)
 add_subdirectory(libstudy)
 add_subdirectory(apps)
+
+# The installed package: headers, the static libraries, the `granval` executable and granvalConfig.cmake, so a
+# lab's own tools can find_package(granval) and link granval::vision (docs/install.md).
+include(CMakePackageConfigHelpers)
+foreach(lib core sph vision compare study)
+  set_target_properties(granval_${lib} PROPERTIES EXPORT_NAME ${lib})
+endforeach()
+# The build-setting targets travel with the static libraries' link interface ($<LINK_ONLY:...>).
+set_target_properties(granval_warnings PROPERTIES EXPORT_NAME build_warnings)
+set_target_properties(granval_optim PROPERTIES EXPORT_NAME build_optimisation)
+set_target_properties(granval_hdf5 PROPERTIES EXPORT_NAME hdf5)
+install(TARGETS granval_core granval_sph granval_vision granval_compare granval_study
+                granval_warnings granval_optim granval_hdf5
+        EXPORT granvalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS granval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(dir libcore libsph libvision libcompare libstudy)
+  install(DIRECTORY ${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+set(granval_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/granval)
+install(EXPORT granvalTargets NAMESPACE granval:: DESTINATION ${granval_cmake_dir})
+configure_package_config_file(cmake/granvalConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/granvalConfig.cmake
+                              INSTALL_DESTINATION ${granval_cmake_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/granvalConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/granvalConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/granvalConfigVersion.cmake
+        DESTINATION ${granval_cmake_dir})
 
 option(GRANVAL_BUILD_BENCHMARKS "Build the benchmark programs (bench/)" ON)
 if(GRANVAL_BUILD_BENCHMARKS)

@@ -15,6 +15,7 @@ add_library(granval_compare
 add_library(granval::compare ALIAS granval_compare)
 target_include_directories(granval_compare PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(granval_compare
   PUBLIC granval::core

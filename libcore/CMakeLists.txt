@@ -12,7 +12,8 @@ add_library(granval_core
   src/hash.cpp)
 add_library(granval::core ALIAS granval_core)
 target_include_directories(granval_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(granval_core
   PUBLIC granval_hdf5 PkgConfig::TOMLPP
   PRIVATE granval_warnings granval_optim)

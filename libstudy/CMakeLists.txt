@@ -5,7 +5,8 @@ add_library(granval_study
   src/sweep.cpp)
 add_library(granval::study ALIAS granval_study)
 target_include_directories(granval_study PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(granval_study
   PUBLIC granval::compare
   PRIVATE granval_warnings granval_optim)

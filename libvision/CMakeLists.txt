@@ -16,7 +16,8 @@ add_library(granval_vision
   src/accuracy.cpp)
 add_library(granval::vision ALIAS granval_vision)
 target_include_directories(granval_vision PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(granval_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(granval_vision
   PUBLIC granval::core ${OpenCV_LIBS}
