@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages granval builds against (idempotent; skips apt when all are present).
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config git
-          libcli11-dev libtomlplusplus-dev libhdf5-dev libeigen3-dev libgtest-dev libomp-dev
+          libcli11-dev libtomlplusplus-dev libhdf5-dev libgtest-dev libomp-dev
           libopencv-dev ffmpeg)
 missing=()
 for p in "${packages[@]}"; do
