@@ -35,7 +35,7 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
         "%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
         "%.3e particle-steps/s, mean dt %.3e s (soil sub-steps %d), %.0f s of wall time per simulated "
         "second\n",
-        spec.name.c_str(), spec.precision.c_str(), spec.dx, solver.soil().size(), solver.water().size(),
+        spec.name.c_str(), granval::sph::name(spec.precision), spec.dx, solver.soil().size(), solver.water().size(),
         solver.wall().size(), solver.water_wall().size(), omp_get_max_threads(), steps, wall,
         n * steps / wall, simulated / steps, solver.last_substeps(), wall / simulated);
 }
@@ -55,13 +55,13 @@ int main(int argc, char** argv) {
     omp_set_num_threads(std::stoi(argv[3]));
     const int steps = std::stoi(argv[4]);
     using namespace granval::sph;
-    if (spec.precision == "float") {
-        if (spec.kernel == "cubic_spline")
+    if (spec.precision == granval::sph::Precision::float32) {
+        if (spec.kernel == granval::sph::KernelKind::cubic_spline)
             run<float, CubicSpline<2, float>>(spec, steps);
         else
             run<float, WendlandC2<2, float>>(spec, steps);
     } else {
-        if (spec.kernel == "cubic_spline")
+        if (spec.kernel == granval::sph::KernelKind::cubic_spline)
             run<double, CubicSpline<2, double>>(spec, steps);
         else
             run<double, WendlandC2<2, double>>(spec, steps);

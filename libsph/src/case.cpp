@@ -258,6 +258,26 @@ double pore_sound_speed(double gravity, double density_ratio, double solid_fract
     return 100.0 * std::sqrt(reduced_gravity * column_height);
 }
 
+namespace {
+
+/// The value of an option key as its type; the schema has already refused any name not among `names`.
+template <class E>
+E option(const config::Config& c, const std::string& key, std::initializer_list<std::pair<const char*, E>> names) {
+    const std::string v = c.string(key);
+    for (const auto& [n, e] : names)
+        if (v == n) return e;
+    throw Error(key + " = \"" + v + "\" has no meaning in this version of granval");
+}
+
+WallCondition wall_condition_of(const config::Config& c, const std::string& key) {
+    return option<WallCondition>(c, key, {{"no_slip", WallCondition::NoSlip}, {"free_slip", WallCondition::FreeSlip}});
+}
+
+} // namespace
+
+const char* name(KernelKind k) { return k == KernelKind::cubic_spline ? "cubic_spline" : "wendland_c2"; }
+const char* name(Precision p) { return p == Precision::float32 ? "float" : "double"; }
+
 CaseSpec resolve_case(const config::Config& c) {
     const std::string& src = c.source();
     auto fail = [&](const std::string& msg) { throw Error(src + ": " + msg); };
@@ -304,7 +324,7 @@ CaseSpec resolve_case(const config::Config& c) {
     so.cohesion = c.real("soil.cohesion");
     so.artificial_viscosity = c.real("soil.artificial_viscosity");
     so.artificial_stress = c.real("soil.artificial_stress");
-    so.wall_condition = c.string("soil.wall_condition");
+    so.wall_condition = wall_condition_of(c, "soil.wall_condition");
     so.basal_friction = c.real("soil.basal_friction");
     so.floor_friction = c.boolean("soil.floor_friction");
     so.side_wall_friction = c.real("soil.side_wall_friction");
@@ -312,16 +332,24 @@ CaseSpec resolve_case(const config::Config& c) {
         fail("soil.side_wall_friction = " + config::format_real(so.side_wall_friction) +
              " deg needs the distance between the side walls: tank.width is " +
              config::format_real(s.tank_width) + " m, expected > 0");
-    so.dilatancy_model = c.string("soil.dilatancy_model");
-    so.plastic_potential = c.string("soil.plastic_potential");
-    so.dilatancy_fraction = c.string("soil.dilatancy_fraction");
+    so.dilatancy_model = option<DilatancyModel>(
+        c, "soil.dilatancy_model", {{"fixed", DilatancyModel::fixed}, {"critical_state", DilatancyModel::critical_state}});
+    so.plastic_potential = option<PlasticPotential>(c, "soil.plastic_potential",
+                                                    {{"eq3", PlasticPotential::eq3}, {"eq8", PlasticPotential::eq8}});
+    so.dilatancy_fraction = option<DilatancyFraction>(
+        c, "soil.dilatancy_fraction", {{"state", DilatancyFraction::state}, {"packing", DilatancyFraction::packing}});
     so.equilibrium_solid_fraction = c.real("soil.equilibrium_solid_fraction");
     so.k3 = c.real("soil.k3");
     s.gate.present = so.present && c.boolean("gate.present");
     s.gate.x = c.real("gate.x") > 0 ? c.real("gate.x") : so.column_x0 + so.column_length;
-    s.gate.removal = c.string("gate.removal");
+    s.gate.removal = option<GateRemoval>(
+        c, "gate.removal",
+        {{"instant", GateRemoval::instant}, {"lifted", GateRemoval::lifted}, {"kept", GateRemoval::kept}});
     s.gate.lift_speed = c.real("gate.lift_speed");
-    s.gate.wall_condition = c.string("gate.wall_condition");
+    s.gate.wall_condition = option<GateWallCondition>(c, "gate.wall_condition",
+                                                      {{"walls", GateWallCondition::walls},
+                                                       {"free_slip", GateWallCondition::free_slip},
+                                                       {"no_slip", GateWallCondition::no_slip}});
     if (so.present && s.gate.present && (s.gate.x < so.column_x0 + so.column_length - 1e-12 || s.gate.x >= s.tank_length))
         fail("gate.x = " + config::format_real(s.gate.x) + " m must lie between the column face (" +
              config::format_real(so.column_x0 + so.column_length) + " m) and the right wall (" +
@@ -353,7 +381,9 @@ CaseSpec resolve_case(const config::Config& c) {
         pf.grain_diameter = c.real("soil.grain_diameter");
         pf.hydraulic_conductivity = c.real("fluid.hydraulic_conductivity");
         pf.fraction_relaxation_time = c.real("fluid.fraction_relaxation_time");
-        pf.volume_fraction = c.string("fluid.volume_fraction");
+        pf.volume_fraction = option<VolumeFraction>(
+            c, "fluid.volume_fraction",
+            {{"kinematic", VolumeFraction::kinematic}, {"dilatancy_state", VolumeFraction::dilatancy_state}});
         if (pf.hydraulic_conductivity == 0.0) {
             if (!(s.dynamic_viscosity > 0))
                 fail("fluid.hydraulic_conductivity = 0 asks for Kozeny-Carman, which needs fluid.dynamic_viscosity > 0 "
@@ -370,14 +400,16 @@ CaseSpec resolve_case(const config::Config& c) {
 
     s.dx = c.real("sph.dx");
     s.smoothing_ratio = c.real("sph.smoothing_ratio");
-    s.kernel = c.string("sph.kernel");
+    s.kernel = option<KernelKind>(
+        c, "sph.kernel", {{"wendland_c2", KernelKind::wendland_c2}, {"cubic_spline", KernelKind::cubic_spline}});
     s.density_diffusion = c.real("sph.density_diffusion");
     s.artificial_viscosity = c.real("sph.artificial_viscosity");
     s.cfl = c.real("sph.cfl");
     s.wall_repulsion = c.real("sph.wall_repulsion");
     s.wall_layers = static_cast<int>(c.integer("sph.wall_layers"));
-    s.wall_condition = c.string("sph.wall_condition");
-    s.precision = c.string("sph.precision");
+    s.wall_condition = wall_condition_of(c, "sph.wall_condition");
+    s.precision =
+        option<Precision>(c, "sph.precision", {{"double", Precision::float64}, {"float", Precision::float32}});
     s.threads = static_cast<int>(c.integer("sph.threads"));
     s.soil_substeps = static_cast<int>(c.integer("sph.soil_substeps"));
     const double support = 2.0 * s.smoothing_ratio * s.dx;
@@ -419,7 +451,7 @@ CaseSpec resolve_case(const config::Config& c) {
 double floor_friction_coefficient(const SoilSpec& s) {
     if (!s.floor_friction) return 0.0;
     if (s.basal_friction > 0.0) return std::tan(radians(s.basal_friction));
-    return s.wall_condition == "free_slip" ? 0.0 : std::tan(radians(s.friction_angle));
+    return s.wall_condition == WallCondition::FreeSlip ? 0.0 : std::tan(radians(s.friction_angle));
 }
 
 } // namespace granval::sph

@@ -220,7 +220,7 @@ public: // the time loop's callbacks
             js["front_thickness"] = spec_.front_thickness;
             js["runout_at_thickness"] = (edge - spec_.gate_x) / L0;
         }
-        js["precision"] = spec_.precision;
+        js["precision"] = name(spec_.precision);
         js["kernel"] = Kernel::name;
         js["version"] = GRANVAL_VERSION;
         write_text_atomic(opt_.out_dir / "run.json", js.dump(2) + "\n");

@@ -19,16 +19,16 @@ RunSummary run_with_precision(const config::Config& cfg, const CaseSpec& spec, c
     using Wendland = WendlandC2<2, Real>;
     using Cubic = CubicSpline<2, Real>;
     if (spec.submerged()) {
-        if (spec.kernel == "cubic_spline")
+        if (spec.kernel == KernelKind::cubic_spline)
             return SoilRunner<2, Real, Cubic, TwoFluidSolver<2, Real, Cubic>>(cfg, spec, opt).run();
         return SoilRunner<2, Real, Wendland, TwoFluidSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
     if (spec.soil.present) {
-        if (spec.kernel == "cubic_spline")
+        if (spec.kernel == KernelKind::cubic_spline)
             return SoilRunner<2, Real, Cubic, SoilSolver<2, Real, Cubic>>(cfg, spec, opt).run();
         return SoilRunner<2, Real, Wendland, SoilSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
-    if (spec.kernel == "cubic_spline") return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
+    if (spec.kernel == KernelKind::cubic_spline) return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
     return Runner<2, Real, WendlandC2<2, Real>>(cfg, spec, opt).run();
 }
 
@@ -58,8 +58,8 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
                   << (spec.soil.present && !spec.submerged()
                           ? std::string()
                           : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
-                  << omp_get_max_threads() << " threads, " << spec.precision << "\n";
-    if (spec.precision == "float") return run_with_precision<float>(cfg, spec, opt);
+                  << omp_get_max_threads() << " threads, " << name(spec.precision) << "\n";
+    if (spec.precision == Precision::float32) return run_with_precision<float>(cfg, spec, opt);
     return run_with_precision<double>(cfg, spec, opt);
 }
 

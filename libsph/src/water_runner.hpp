@@ -131,7 +131,7 @@ public: // the time loop's callbacks
         js["threads"] = omp_get_max_threads();
         js["particle_steps_per_second"] = sum.particle_steps_per_second;
         js["collapse_duration"] = duration;
-        js["precision"] = spec_.precision;
+        js["precision"] = name(spec_.precision);
         js["kernel"] = Kernel::name;
         js["version"] = GRANVAL_VERSION;
         write_text_atomic(opt_.out_dir / "run.json", js.dump(2) + "\n");

@@ -1,11 +1,10 @@
 #include "granval/core/error.hpp"
 #include "granval/sph/io/case.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace granval;
@@ -55,16 +54,48 @@ TEST(Case, ResolvesGeometryAndAutomaticSoundSpeed) {
     EXPECT_DOUBLE_EQ(s.profile_dx, 0.005);
 }
 
+TEST(Case, OptionNamesBecomeTheirTypesAndUnknownNamesAreRefusedNamingTheKey) {
+    const auto resolve = [](const std::vector<std::string>& sets) {
+        return sph::resolve_case(config::parse(sph::case_schema(), kDamBreak, "c", sets));
+    };
+    const sph::CaseSpec d = resolve({});
+    EXPECT_EQ(d.kernel, sph::KernelKind::wendland_c2);
+    EXPECT_EQ(d.precision, sph::Precision::float64);
+    EXPECT_EQ(d.wall_condition, sph::WallCondition::NoSlip);
+    const sph::CaseSpec s =
+        resolve({"sph.kernel=cubic_spline", "sph.precision=float", "sph.wall_condition=free_slip",
+                 "gate.removal=lifted", "gate.wall_condition=no_slip", "soil.plastic_potential=eq3",
+                 "soil.dilatancy_model=critical_state", "soil.dilatancy_fraction=packing"});
+    EXPECT_EQ(s.kernel, sph::KernelKind::cubic_spline);
+    EXPECT_STREQ(sph::name(s.kernel), "cubic_spline");
+    EXPECT_EQ(s.precision, sph::Precision::float32);
+    EXPECT_STREQ(sph::name(s.precision), "float");
+    EXPECT_EQ(s.wall_condition, sph::WallCondition::FreeSlip);
+    EXPECT_EQ(s.gate.removal, sph::GateRemoval::lifted);
+    EXPECT_EQ(s.gate.wall_condition, sph::GateWallCondition::no_slip);
+    EXPECT_EQ(s.soil.plastic_potential, sph::PlasticPotential::eq3);
+    EXPECT_EQ(s.soil.dilatancy_model, sph::DilatancyModel::critical_state);
+    EXPECT_EQ(s.soil.dilatancy_fraction, sph::DilatancyFraction::packing);
+    for (const std::string key : {"soil.plastic_potential", "gate.removal", "sph.precision"}) {
+        const std::string msg = error_of(kDamBreak, {key + "=bui"});
+        EXPECT_NE(msg.find(key), std::string::npos) << msg;
+        EXPECT_NE(msg.find("bui"), std::string::npos) << msg;
+    }
+}
+
 TEST(Case, ContradictionsAreNamed) {
-    EXPECT_NE(error_of(kDamBreak, {"water.column_length=0.6"}).find("does not fit the tank"), std::string::npos);
+    EXPECT_NE(error_of(kDamBreak, {"water.column_length=0.6"}).find("does not fit the tank"),
+              std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"water.column_height=0.3"}).find("above the walls"), std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"water.column_length=0"}).find("give both"), std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"sph.dx=0.5"}).find("no water particle"), std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"sph.dx=1e-6"}).find("above the limit of 5e7"), std::string::npos);
-    EXPECT_NE(error_of(kDamBreak, {"sph.wall_layers=2"}).find("do not cover the kernel support"), std::string::npos);
+    EXPECT_NE(error_of(kDamBreak, {"sph.wall_layers=2"}).find("do not cover the kernel support"),
+              std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"time.end=0"}).find("'time.end'"), std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"time.end=-1"}).find("out of range"), std::string::npos);
-    EXPECT_NE(error_of(kDamBreak, {"output.probes=[[0.7, 0.1]]"}).find("outside the tank"), std::string::npos);
+    EXPECT_NE(error_of(kDamBreak, {"output.probes=[[0.7, 0.1]]"}).find("outside the tank"),
+              std::string::npos);
     EXPECT_NE(error_of(kDamBreak, {"sph.kernel=gaussian"}).find("wendland_c2"), std::string::npos);
     EXPECT_NE(error_of("[tank]\nlength = 1.0\n"), "");
 }

@@ -331,9 +331,9 @@ TEST(SoilWallBoundary, CoulombFloorFrictionCompletesTheResistanceWithoutReversin
     s.basal_friction = 10.0;
     EXPECT_NEAR(floor_friction_coefficient(s), std::tan(10.0 * std::numbers::pi / 180.0), 1e-15);
     s.basal_friction = 0.0;
-    s.wall_condition = "free_slip";
+    s.wall_condition = WallCondition::FreeSlip;
     EXPECT_EQ(floor_friction_coefficient(s), 0.0);
-    s.wall_condition = "no_slip";
+    s.wall_condition = WallCondition::NoSlip;
     s.floor_friction = false;
     EXPECT_EQ(floor_friction_coefficient(s), 0.0);
 }

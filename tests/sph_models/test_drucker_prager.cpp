@@ -178,8 +178,6 @@ TYPED_TEST(DruckerPragerTest, PlasticPotentialSetsTheDilationPerUnitShear) {
                         m.yield_strength(r.stress, a.friction), eps<Real>(64) * p);
         }
     }
-    EXPECT_EQ(plastic_potential_from("eq8"), PlasticPotential::eq8);
-    EXPECT_ERROR_NAMES(plastic_potential_from("bui"), "soil.plastic_potential");
 }
 
 TYPED_TEST(DruckerPragerTest, NegativeDilatancyCompactsAndAnUndefinedFlowRuleFallsBackToScaling) {

@@ -3,6 +3,8 @@
 // typed, cross-checked specification the solver runs from (CaseSpec). docs/cases.md is generated from the
 // schema (`granval cases --markdown`) and a test keeps the two equal.
 #include "granval/core/schema.hpp"
+#include "granval/sph/models/drucker_prager.hpp"
+#include "granval/sph/operators/wall_boundary.hpp"
 
 #include <string>
 #include <vector>
@@ -17,43 +19,61 @@ struct Block {
     [[nodiscard]] bool empty() const { return !(x1 > x0 && y1 > y0); }
 };
 
+// The case's options as types. Their names in the case file are read in one place, resolve_case (case.cpp);
+// solvers and runners compare these, never strings.
+enum class KernelKind { wendland_c2, cubic_spline };
+enum class Precision { float64, float32 };
+enum class DilatancyModel { fixed, critical_state };
+/// The phi of Eq. (10): the dilatancy state of Eq. (8), or the skeleton's packing rho / rho~_s.
+enum class DilatancyFraction { state, packing };
+/// The solid fraction the pore water sees: the grains' real volume rho_s / rho~_s, or phi of Eq. (8).
+enum class VolumeFraction { kinematic, dilatancy_state };
+enum class GateRemoval { instant, lifted, kept };
+/// The soil's condition at the gate: that of the tank walls (soil.wall_condition), a smooth or a rough gate.
+enum class GateWallCondition { walls, free_slip, no_slip };
+
+/// The case-file names of the options ("double", "cubic_spline"), as run.json and messages print them.
+[[nodiscard]] const char* name(KernelKind k);
+[[nodiscard]] const char* name(Precision p);
+
 /// A dry granular column (Drucker-Prager soil, docs/models.md); angles in degrees as in the case file.
 struct SoilSpec {
     bool present = false;
-    double column_length = 0, column_height = 0, column_x0 = 0; ///< m
-    double density = 2500, solid_fraction = 0.6;                ///< kg/m^3 (grains), -
-    double youngs_modulus = 150e6, poisson_ratio = 0.3;         ///< Pa, -
+    double column_length = 0, column_height = 0, column_x0 = 0;    ///< m
+    double density = 2500, solid_fraction = 0.6;                   ///< kg/m^3 (grains), -
+    double youngs_modulus = 150e6, poisson_ratio = 0.3;            ///< Pa, -
     double friction_angle = 25, dilatancy_angle = 0, cohesion = 0; ///< deg, deg, Pa
-    double artificial_viscosity = 0.1, artificial_stress = 0.3;  ///< -, -
-    std::string wall_condition = "no_slip";
-    double basal_friction = 0; ///< deg, 0 = none
-    bool floor_friction = true;            ///< Coulomb friction of the floor on every soil particle near it
-    double side_wall_friction = 0;         ///< deg, delta_w of the tank's side walls (tank.width); 0 = none
-    std::string dilatancy_model = "fixed"; ///< "fixed" or "critical_state"
-    std::string plastic_potential = "eq8"; ///< "eq3" (Eq. 3 as printed) or "eq8" (dilates at Eq. 8's rate)
-    std::string dilatancy_fraction =
-        "state"; ///< phi of Eq. (10): "state" (Eq. 8) or "packing" (rho / rho~_s)
+    double artificial_viscosity = 0.1, artificial_stress = 0.3;    ///< -, -
+    WallCondition wall_condition = WallCondition::NoSlip;
+    double basal_friction = 0;     ///< deg, 0 = none
+    bool floor_friction = true;    ///< Coulomb friction of the floor on every soil particle near it
+    double side_wall_friction = 0; ///< deg, delta_w of the tank's side walls (tank.width); 0 = none
+    DilatancyModel dilatancy_model = DilatancyModel::fixed;
+    PlasticPotential plastic_potential =
+        PlasticPotential::eq8; ///< Eq. 3 as printed, or dilating at Eq. 8's rate
+    DilatancyFraction dilatancy_fraction = DilatancyFraction::state;
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;
 };
 
 /// The interaction of a submerged column with its pore water (Wang et al. 2017 Eqs. 13-15).
 struct PoreFluidSpec {
-    double hydraulic_conductivity = 5e-4; ///< m/s, k; 0 in the case file = from Kozeny-Carman (then resolved here)
-    bool kozeny_carman = false;           ///< k was computed from Eq. (15)
-    double grain_diameter = 300e-6;       ///< m, d of Eq. (15)
-    double min_fluid_fraction = 0.2;      ///< floor of phi_l where the solid-fraction sum overshoots
-    std::string volume_fraction = "kinematic"; ///< "kinematic" (rho_s / rho~_s) or "dilatancy_state" (phi of Eq. 8)
-    double fraction_relaxation_time = 0.0; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
+    double hydraulic_conductivity =
+        5e-4;                        ///< m/s, k; 0 in the case file = from Kozeny-Carman (then resolved here)
+    bool kozeny_carman = false;      ///< k was computed from Eq. (15)
+    double grain_diameter = 300e-6;  ///< m, d of Eq. (15)
+    double min_fluid_fraction = 0.2; ///< floor of phi_l where the solid-fraction sum overshoots
+    VolumeFraction volume_fraction = VolumeFraction::kinematic;
+    double fraction_relaxation_time =
+        0.0; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
 };
 
 /// The gate that holds the column face until t = 0.
 struct GateSpec {
     bool present = false;
-    double x = 0;                     ///< m, soil-side face
-    std::string removal = "instant"; ///< "instant", "lifted" or "kept" (never removed)
-    double lift_speed = 1.0;          ///< m/s
-    std::string wall_condition = "walls"; ///< the soil's condition at the gate: "walls"
-                                          ///< (soil.wall_condition), "free_slip" (a smooth gate) or "no_slip"
+    double x = 0;                               ///< m, soil-side face
+    GateRemoval removal = GateRemoval::instant; ///< kept: never removed
+    double lift_speed = 1.0;                    ///< m/s
+    GateWallCondition wall_condition = GateWallCondition::walls;
 };
 
 /// The case, resolved and checked for consistency (geometry fits, resolution sane).
@@ -70,7 +90,9 @@ struct CaseSpec {
     // numerics
     double dx, smoothing_ratio, density_diffusion, artificial_viscosity, cfl;
     double wall_repulsion; ///< D / (g H) of the pore water's wall force (models/wall_repulsion.hpp)
-    std::string kernel, wall_condition, precision;
+    KernelKind kernel = KernelKind::wendland_c2;
+    WallCondition wall_condition = WallCondition::NoSlip; ///< the fluid's velocity condition at walls
+    Precision precision = Precision::float64;
     int wall_layers, threads;
     int soil_substeps = 0; ///< submerged: most soil sub-steps per water step (0 = automatic, 1 = lockstep)
     // time and output
@@ -84,8 +106,9 @@ struct CaseSpec {
     std::size_t estimated_particles;
     /// Two-fluid case: a soil column in water (soil and water both set).
     [[nodiscard]] bool submerged() const { return soil.present && !water.empty(); }
-    PoreFluidSpec pore;   ///< the soil-water interaction of a submerged case
-    double water_level = 0; ///< m, the initial free surface of a submerged case (excess pore pressure reference)
+    PoreFluidSpec pore; ///< the soil-water interaction of a submerged case
+    double water_level =
+        0; ///< m, the initial free surface of a submerged case (excess pore pressure reference)
 };
 
 /// Builds the specification from a loaded configuration; throws granval::Error naming the key and value

@@ -71,13 +71,6 @@ enum class PlasticPotential {
     eq8, ///< beta = tan(psi) / 6: plastic dilation at the rate of Eq. (8)
 };
 
-/// "eq3" or "eq8" as the case file writes them (soil.plastic_potential).
-[[nodiscard]] inline PlasticPotential plastic_potential_from(const std::string& name) {
-    if (name == "eq3") return PlasticPotential::eq3;
-    if (name == "eq8") return PlasticPotential::eq8;
-    throw Error("soil.plastic_potential = \"" + name + "\" is not one of: eq3, eq8");
-}
-
 template <class Real>
 struct DruckerPrager {
     using Tensor = SymTensor<2, Real>;

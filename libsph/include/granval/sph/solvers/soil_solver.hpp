@@ -11,18 +11,18 @@
 // ghost velocity (no-slip, free-slip, or a frictional floor); the floor's share of a particle's wall force
 // is completed to Coulomb friction where it resists a slip less (coulomb_floor_friction).
 #include "granval/core/error.hpp"
-#include "granval/sph/io/case.hpp"
 #include "granval/sph/base/integrator.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/time_step.hpp"
+#include "granval/sph/io/case.hpp"
+#include "granval/sph/io/setup.hpp"
 #include "granval/sph/models/artificial_stress.hpp"
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/models/side_wall_friction.hpp"
-#include "granval/sph/base/neighbours.hpp"
-#include "granval/sph/io/setup.hpp"
 #include "granval/sph/operators/soil_operators.hpp"
-#include "granval/sph/solvers/soil_state.hpp"
 #include "granval/sph/operators/soil_wall_boundary.hpp"
-#include "granval/sph/base/time_step.hpp"
+#include "granval/sph/solvers/soil_state.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -53,18 +53,19 @@ public:
           model_(DruckerPrager<Real>::from(
               {static_cast<Real>(c.soil.youngs_modulus), static_cast<Real>(c.soil.poisson_ratio),
                static_cast<Real>(c.soil.friction_angle), static_cast<Real>(c.soil.dilatancy_angle),
-               static_cast<Real>(c.soil.cohesion), plastic_potential_from(c.soil.plastic_potential)})),
+               static_cast<Real>(c.soil.cohesion), c.soil.plastic_potential})),
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
           buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
-          free_slip_(c.soil.wall_condition == "free_slip"),
-          gate_free_slip_(c.gate.wall_condition == "walls" ? free_slip_
-                                                           : c.gate.wall_condition == "free_slip"),
-          basal_tan_(static_cast<Real>(std::tan(c.soil.basal_friction * std::numbers::pi / 180.0))),
+          free_slip_(c.soil.wall_condition == WallCondition::FreeSlip),
+          gate_free_slip_(c.gate.wall_condition == GateWallCondition::walls
+                              ? free_slip_
+                              : c.gate.wall_condition == GateWallCondition::free_slip),
+          basal_tan_(static_cast<Real>(std::tan(radians(c.soil.basal_friction)))),
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           side_walls_(SideWallFriction<Real>::from(c.soil.side_wall_friction, c.tank_width)),
-          critical_state_(c.soil.dilatancy_model == "critical_state"),
-          packing_dilatancy_(c.soil.dilatancy_fraction == "packing"),
+          critical_state_(c.soil.dilatancy_model == DilatancyModel::critical_state),
+          packing_dilatancy_(c.soil.dilatancy_fraction == DilatancyFraction::packing),
           initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
           inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
           dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
@@ -138,8 +139,8 @@ public:
     /// Removes the gate (removal = "instant") or sets it moving up at gate.lift_speed ("lifted"); called at t
     /// = 0. removal = "kept" leaves it in place.
     void release() {
-        if (!gate_in_place_ || case_.gate.removal == "kept") return;
-        if (case_.gate.removal == "instant") {
+        if (!gate_in_place_ || case_.gate.removal == GateRemoval::kept) return;
+        if (case_.gate.removal == GateRemoval::instant) {
             remove_gate();
         } else {
             gate_lifting_ = true;

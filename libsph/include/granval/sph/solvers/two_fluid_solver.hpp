@@ -112,8 +112,8 @@ public:
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
           drag_(DarcyDrag<Real>::from(static_cast<Real>(c.pore.hydraulic_conductivity))),
           grain_density_(static_cast<Real>(c.soil.density)),
-          viscosity_(static_cast<Real>(c.dynamic_viscosity)), no_slip_(c.wall_condition != "free_slip"),
-          kinematic_fraction_(c.pore.volume_fraction == "kinematic") {
+          viscosity_(static_cast<Real>(c.dynamic_viscosity)), no_slip_(c.wall_condition != WallCondition::FreeSlip),
+          kinematic_fraction_(c.pore.volume_fraction == VolumeFraction::kinematic) {
         criteria_.cfl = static_cast<Real>(c.cfl);
         wcsph_.wall_repulsion =
             WallRepulsion<Real>::monaghan(c.wall_repulsion, c.gravity, c.water_surface, c.dx);

@@ -33,7 +33,7 @@ public:
                   static_cast<Real>(c.dynamic_viscosity), static_cast<Real>(c.artificial_viscosity),
                   static_cast<Real>(c.density_diffusion)},
           gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
-          wall_condition_(c.wall_condition == "free_slip" ? WallCondition::FreeSlip : WallCondition::NoSlip) {
+          wall_condition_(c.wall_condition) {
         criteria_.cfl = static_cast<Real>(c.cfl);
         wall_state_.volume = static_cast<Real>(std::pow(c.dx, Dim));
         grid_ = tank_grid<Dim, Real>(c, kernel_.support());
