@@ -19,7 +19,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus>=3.0)
 
-# Warnings for every target of ours, errors-clean is the goal (see DEVELOPERS guide).
+# Warnings for every granval target; the build stays free of warnings (README.md, "Developing").
 add_library(granval_warnings INTERFACE)
 target_compile_options(granval_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The two-fluid step with the soil in lockstep (sph.soil_substeps=1) and sub-stepped (0, automatic), one
 # binary, interleaved REPS times per configuration: prints the wall time per simulated second of each, sorted
-# (compare the medians; docs/benchmarks.md, session 15). Particle-steps/s are not comparable across the two:
+# (compare the medians; docs/benchmarks.md). Particle-steps/s are not comparable across the two:
 # a sub-stepped step covers about 3x the time.
 # usage: scripts/bench-substeps.sh [REPS] [DX]      (defaults 5, the paper's 0.00125 m)
 set -euo pipefail

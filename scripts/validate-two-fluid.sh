@@ -4,7 +4,7 @@
 #   scripts/validate-two-fluid.sh [OUT_DIR] [DX] [E]      (defaults: /tmp/granval-two-fluid, 0.005 m, the case
 #                                                          files' E, Table I's 150 MPa)
 # Two runs at a time, one thread each; about 40 min in all on 2 cores at the defaults since the soil sub-steps
-# (session 15; 90 min in lockstep). E = 15e6 saves the soil's sub-steps but has a 3.2x smaller numerical
+# (90 min with the soil in lockstep). E = 15e6 saves the soil's sub-steps but has a 3.2x smaller numerical
 # dissipation alpha c h than Table I's (docs/validation.md). A run whose
 # OUT_DIR/NAME/run.json exists is not repeated (delete that folder to rerun it).
 set -euo pipefail

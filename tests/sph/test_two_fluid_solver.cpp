@@ -168,9 +168,9 @@ TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {
 TEST(TwoFluidSolver, WaterFractionIgnoresWhereTheWaterSitsAmongTheGrains) {
     // Inside the column phi_l is the Shepard average of the soil (mixture_fraction.hpp), so moving pore
     // water among the grains does not change it: one water particle moved by 0.3 dx off its soil partner,
-    // then the whole water lattice moved by a quarter of dx. Normalised by the water's kernel sum (until
-    // session 12), phi_s fell by 0.47 phi_s (0.3 / 1.2)^2 = 0.018 for the one particle (its own W(0) stays in
-    // the sum, its soil partner leaves); with the shifted lattice it changed by up to 0.044 here. With stiff
+    // then the whole water lattice moved by a quarter of dx. Normalised by the water's kernel sum instead,
+    // phi_s would fall by 0.47 phi_s (0.3 / 1.2)^2 = 0.018 for the one particle (its own W(0) stays in the
+    // sum, its soil partner leaves); with the shifted lattice it would change by up to 0.044 here. With stiff
     // water that is kPa of pressure from a fraction of dx of seepage.
     Solver solver(submerged_case());
     solver.initialise();

@@ -42,8 +42,9 @@ Deposit run_case(const std::string& name, const std::string& file, double dx, co
     return d;
 }
 
-/// The band the laws span at aspect ratio a (granular_collapse_scaling.md), widened by 15 %: Lube et al.
-/// 1.2 a below a = 1.8, 1.9 a^(2/3) above; Lajeunesse et al. 1.8 a below a = 3, 2.3 a^(2/3) from there.
+/// The band the laws span at aspect ratio a (docs/validation.md, "Dry granular collapse"), widened by 15 %:
+/// Lube et al. 1.2 a below a = 1.8, 1.9 a^(2/3) above; Lajeunesse et al. 1.8 a below a = 3, 2.3 a^(2/3) from
+/// there.
 std::pair<double, double> band(double a) {
     const double lube = a < 1.8 ? 1.2 * a : 1.9 * std::pow(a, 2.0 / 3.0);
     const double laje = a < 3.0 ? 1.8 * a : 2.3 * std::pow(a, 2.0 / 3.0);
@@ -52,9 +53,10 @@ std::pair<double, double> band(double a) {
 
 } // namespace
 
-// At Table I's E = 150 MPa (docs/validation.md, session 10: E acts through the artificial viscosity alpha c
-// h, so the reduced E is not neutral here). The a = 0.5 column at dx = 2 mm: 15 particles high (at 4 mm it is
-// a wedge of a few particles and runs out 8 % short of the band). About 15 minutes on one core.
+// At Table I's E = 150 MPa (docs/validation.md, "Runout and final height against the laws": E acts through
+// the artificial viscosity alpha c h, so a reduced E is not neutral here). The a = 0.5 column at dx = 2 mm:
+// 15 particles high (at 4 mm it is a wedge of a few particles and runs out 8 % short of the band). About 15
+// minutes on one core.
 TEST(DryValidation, RunoutAndHeightFollowTheLaws) {
     struct Column {
         double a;

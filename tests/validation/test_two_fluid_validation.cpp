@@ -2,7 +2,7 @@
 // al. (2017) report for the two-fluid model, issue by issue: a column behind its gate stays at rest, loose
 // compacts (positive excess pore pressure) and dense dilates (negative), their collapse durations and ratio,
 // the glycerine solution, K3 = 0 and a lower k. dx = 5 mm, Table I's E = 150 MPa as the case files give it
-// (session 11; until then E = 15 MPa, a 3.2x smaller numerical dissipation alpha c h); about 2.5 h on 2
+// (a reduced E = 15 MPa would have a 3.2x smaller numerical dissipation alpha c h); about 2.5 h on 2
 // cores; not in CI (label validation). What passes and fails is recorded in docs/validation.md.
 #include "cli_helpers.hpp"
 
@@ -72,7 +72,7 @@ double runout_at(const CaseRun& r, double t) {
 
 /// Compaction of the grains from the release to time t (the median packing's rise) per unit of k times the
 /// column's mean excess pore pressure over that time (1 / (m/s Pa)): Darcy-limited consolidation makes it a
-/// constant of the geometry (docs/validation.md, "Session 13").
+/// constant of the geometry (docs/validation.md, "Compaction is limited by drainage").
 double compaction_per_drainage(const CaseRun& r, double k, double t) {
     const double compaction = diag_at(r, "soil_packing_median", t) - diag_at(r, "soil_packing_median", 0.0);
     return compaction / (k * mean_excess(r.diag, t) * t);
@@ -114,7 +114,7 @@ TEST(TwoFluidValidation, LooseAndDenseInWater) {
     // dense ones dilate, as fast as Darcy lets the pore water out or in: over the first second the compaction
     // per unit of k times the mean excess pore pressure at k = 1e-4 m/s is that at 5e-4 m/s to +-50 % (the
     // paper's "quickly reaches 0.42" cannot hold in a mixture that conserves the water's volume,
-    // docs/validation.md "Session 13").
+    // docs/validation.md, "Compaction is limited by drainage").
     EXPECT_GT(diag_at(loose, "soil_packing_median", 3.0), 0.55 + 0.004);
     EXPECT_LT(diag_at(dense, "soil_packing_median", 3.0), 0.60 - 0.004);
     const double c_loose = compaction_per_drainage(loose, 5e-4, 1.0);
