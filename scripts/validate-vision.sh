@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# libvision accuracy study (docs/validation.md, "libvision: extraction accuracy"): renders the analytic
+# libvision accuracy study (docs/validation.md, "Extraction from footage"): renders the analytic
 # collapse over a range of noise and blur, dry and under water (with a grain cloud), both flow directions,
 # plus perspective tilt and H.264, extracts each clip with the real executable and scores it against the
 # truth. Prints a Markdown table; exits 1 when a clip misses a target (surface RMSE <= 0.5 px, front RMSE
