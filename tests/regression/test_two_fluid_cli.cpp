@@ -23,7 +23,7 @@ struct PorePressureRun {
 PorePressureRun run_case(const std::string& name) {
     // dx = 5 mm (12 x 16 soil, 48 x 20 water particles), Table I's E = 150 MPa as the case files give it
     // (the automatic pore-water c0 no longer follows E: 120 / 133 m/s), one thread: about 70 s each on a
-    // quiet core. The dx = 5 mm set of docs/validation.md reads +102 Pa loose and -89 Pa dense over 0-0.3 s.
+    // quiet core. Measured: column mean +103 Pa loose and -88 Pa dense over the outputs of 0-0.3 s.
     const fs::path out = fresh_dir("two_fluid_" + name);
     const Result r =
         run("simulate " + source("data/cases/" + name + ".toml") + " --out " + out.string() +
