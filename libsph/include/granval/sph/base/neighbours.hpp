@@ -5,7 +5,8 @@
 // of a neighbouring row form ONE contiguous index range. A pair loop visits 2 reach + 1 ranges per particle,
 // streaming memory, and vectorises over each range. reach = 1 (cells of one support) is the default: it
 // examines 9 support^2 of candidates against 6.25 support^2 for reach = 2, but in 3 ranges instead of 5,
-// and the vectorised loops run 1.5x faster on the longer ranges (docs/benchmarks.md). Cost O(N) per build.
+// and the vectorised loops run about twice as fast on the longer ranges (docs/benchmarks.md, "Figures behind
+// constants in the code"). Cost O(N) per build.
 #include "granval/core/error.hpp"
 #include "granval/sph/base/particles.hpp"
 

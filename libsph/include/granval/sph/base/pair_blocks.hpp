@@ -17,7 +17,7 @@ namespace granval::sph::detail {
 /// The water and soil of the two-fluid cases (cubic spline, h = 1.2 dx) have ranges of about 17 candidates:
 /// on AVX2, 16-lane float blocks left a third of their lanes masked and doubled the lane arrays' horizontal
 /// sums (8 lanes: two-fluid step 1.25x faster), while 4-lane double blocks cost more in per-block overhead
-/// than they saved (1.2x slower than 8; docs/benchmarks.md, 2026-12-17).
+/// than they saved (1.2x slower than 8; docs/benchmarks.md, "Figures behind constants in the code").
 #if defined(__AVX512F__)
 inline constexpr std::size_t kVectorBytes = 64;
 #else

@@ -19,8 +19,8 @@ namespace granval::sph {
 inline constexpr std::size_t kParallelThreshold = 4096;
 inline constexpr std::size_t kParallelPairThreshold = 256;
 
-/// Below this many particles the soil pair loops run serially: a column of ~1e3 particles ran 80x slower
-/// with 2 OpenMP threads on a shared 2-core machine than with one (docs/benchmarks.md).
+/// Below this many particles the soil pair loops run serially: a 300-particle column ran 87x slower with 2
+/// OpenMP threads on a loaded 2-core machine than with one (docs/benchmarks.md, "Figures behind constants").
 inline constexpr std::size_t kSoilParallelThreshold = 2048;
 
 template <int Dim, class Real>

@@ -1,5 +1,5 @@
 #pragma once
-// The excess pore pressure of a submerged column (docs/models.md sec. 5): the water's pressure minus that of clear
+// The excess pore pressure of a submerged column (docs/models.md sec. 6, "Excess pore pressure"): the water's pressure minus that of clear
 // water at rest at the same depth, its statistics over the water inside the granular mass, and its Shepard
 // interpolation at a probe point. Diagnostics: TwoFluidSolver's state is read, never changed.
 #include "granval/sph/base/neighbours.hpp"

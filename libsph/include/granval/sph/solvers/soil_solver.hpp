@@ -89,7 +89,7 @@ public:
         state_ = {};
         const SoilSpec& s = case_.soil;
         const double dx = case_.dx;
-        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 5).
+        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 2, "Geostatic initial stress").
         const double unit_weight =
             s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));

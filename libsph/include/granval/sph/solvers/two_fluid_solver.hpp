@@ -92,7 +92,7 @@ inline constexpr int kMaxSoilSubsteps = 32;
 inline constexpr double kSubstepDragFraction = 0.5;
 /// Cost of a soil sub-step per soil particle over the cost of the rest of a step per water particle (the
 /// water, the drag, the fractions and the buoyancy): 2.5, measured on water_loose at dx = 1.25 mm (a lockstep
-/// step 5.0 ms, the soil's part 1.7 ms of it, 3 072 soil and 15 360 water particles; docs/benchmarks.md).
+/// step 5.0 ms, the soil's part 1.7 ms of it; docs/benchmarks.md, "Figures behind constants in the code").
 /// It only picks between two sub-step counts that are both stable.
 inline constexpr double kSoilStepCost = 2.5;
 
@@ -223,7 +223,7 @@ public:
     }
 
     /// Excess pore pressure p - rho~_0 g (water_level - y) of water particle i (Pa): the pressure above that
-    /// of clear water at rest at the same depth (docs/models.md sec. 5).
+    /// of clear water at rest at the same depth (docs/models.md sec. 6, "Excess pore pressure").
     [[nodiscard]] Real excess_pressure(std::size_t i) const { return clear_water().excess(water_, i); }
 
     /// rho~_0 g (water_level - y): the pressure of clear water at rest at height y (Pa).
