@@ -10,8 +10,9 @@
 // It reproduces every linear pressure field exactly, so a column in hydrostatic water (p = p0 + rho~_l g.x,
 // the wall particles carrying the Adami extrapolation of the same field) feels exactly its buoyant weight
 // (rho~_s - rho~_l) g per unit grain volume, next to walls and at the column's surface alike
-// (tests/sph/test_two_fluid_solver.cpp). The plain SPH difference form sum_j V_j (p_j - p_i) grad W_ij of the authors' code is
-// exact only where the kernel's first moment is, i.e. not within a support of a wall or a free surface.
+// (tests/sph/test_two_fluid_solver.cpp). The plain SPH difference form sum_j V_j (p_j - p_i) grad W_ij of the
+// authors' code is exact only where the kernel's first moment is, i.e. not within a support of a wall or a
+// free surface.
 // The fluid's reaction (+phi_s grad p) is part of the fluid's own momentum equation, which then reads
 // rho_l dv_l/dt = -phi_l grad p + ..., i.e. dv_l/dt = -grad p / rho~_l (two_fluid_solver.hpp).
 #include "granval/sph/base/vec.hpp"
