@@ -118,6 +118,18 @@ const config::Schema& case_schema() {
                .min_exclusive = true, .max_exclusive = true});
         s.add({.key = "soil.k3", .kind = Kind::Real, .unit = "-", .doc = "K3 of tan psi = K3 (phi - phi_eq) (Table I: 4.0)",
                .default_value = 4.0, .min = 0.0});
+        s.add({.key = "soil.rate_dependence", .kind = Kind::Choice,
+               .doc = "none: the paper's rate-independent skeleton; viscous_number: the friction tan(theta) + "
+                      "mu(I_v) - mu_1 and the critical fraction phi_eq / (1 + I_v^(1/2)) depend on the viscous "
+                      "number I_v = eta_f gamma_dot / p' of the pore fluid (Boyer et al. 2011; not in the paper's "
+                      "model; I_v = 0 in a dry case; docs/models.md)",
+               .default_value = std::string("none"), .choices = {"none", "viscous_number"}});
+        s.add({.key = "soil.rheology_delta_mu", .kind = Kind::Real, .unit = "-",
+               .doc = "mu_2 - mu_1 of mu(I_v) (soil.rate_dependence = viscous_number; Boyer et al. 2011: 0.38)",
+               .default_value = 0.38, .min = 0.0, .max = 2.0});
+        s.add({.key = "soil.rheology_i0", .kind = Kind::Real, .unit = "-",
+               .doc = "I_0 of mu(I_v) (soil.rate_dependence = viscous_number; Boyer et al. 2011: 0.005)",
+               .default_value = 0.005, .min = 0.0, .max = 1.0, .min_exclusive = true});
         s.add({.key = "soil.grain_diameter", .kind = Kind::Real, .unit = "m",
                .doc = "grain diameter d, for the Kozeny-Carman conductivity (Eq. 15; Table I: 300 um)",
                .default_value = 300e-6, .min = 0.0, .min_exclusive = true});
@@ -340,6 +352,11 @@ CaseSpec resolve_case(const config::Config& c) {
         c, "soil.dilatancy_fraction", {{"state", DilatancyFraction::state}, {"packing", DilatancyFraction::packing}});
     so.equilibrium_solid_fraction = c.real("soil.equilibrium_solid_fraction");
     so.k3 = c.real("soil.k3");
+    so.rate_dependence = option<RateDependence>(
+        c, "soil.rate_dependence",
+        {{"none", RateDependence::none}, {"viscous_number", RateDependence::viscous_number}});
+    so.rheology_delta_mu = c.real("soil.rheology_delta_mu");
+    so.rheology_i0 = c.real("soil.rheology_i0");
     s.gate.present = so.present && c.boolean("gate.present");
     s.gate.x = c.real("gate.x") > 0 ? c.real("gate.x") : so.column_x0 + so.column_length;
     s.gate.removal = option<GateRemoval>(

@@ -202,6 +202,14 @@ TEST(SoilSolver, FreeSlipFloorLetsTheColumnSpreadFartherThanNoSlip) {
     EXPECT_LE(basal, free_slip + 0.004);
 }
 
+TEST(SoilSolver, TheRateDependenceLeavesADryColumnAsItIs) {
+    // A dry skeleton has no pore fluid: I_v = 0, so soil.rate_dependence = viscous_number is the paper's model.
+    const auto plain = extent_after(0.05, {"soil.dilatancy_model=critical_state"});
+    const auto rate = extent_after(0.05, {"soil.dilatancy_model=critical_state", "soil.rate_dependence=viscous_number",
+                                          "fluid.dynamic_viscosity=1.2e-2"});
+    EXPECT_EQ(plain, rate);
+}
+
 TEST(SoilSolver, SideWallFrictionShortensTheDeposit) {
     // Side walls 5 cm apart with delta_w = 20 deg: the 3 x 4 cm column stops shorter and higher (granval
     // simulate's front 76.0 against 84.1 mm, top 28.4 against 27.0 mm at 0.3 s, when both have stopped);

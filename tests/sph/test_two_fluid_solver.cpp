@@ -379,6 +379,44 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     EXPECT_NEAR(ps.excess_mean, pl.excess_mean, 0.01 * pl.excess_mean) << "Pa";
 }
 
+TEST(TwoFluidSolver, ARateDependentSkeletonInAViscousFluidCollapsesMoreSlowly) {
+    // The loose column of kSubmerged released in the glycerine solution's viscosity (1.2e-2 Pa s), with and
+    // without soil.rate_dependence = viscous_number: the rate terms of mu(I_v) only add friction and lower
+    // phi_eq, so after 0.06 s the grains have moved less on average. The column's front moves about 1.5 cm in
+    // that time, the mean grain about 0.9 mm.
+    struct OneThread {
+        int before = omp_get_max_threads();
+        OneThread() { omp_set_num_threads(1); }
+        ~OneThread() { omp_set_num_threads(before); }
+    } one_thread;
+    auto mean_displacement = [](const std::vector<std::string>& more) {
+        std::vector<std::string> sets{"fluid.dynamic_viscosity=1.2e-2", "fluid.sound_speed=30",
+                                      "gate.removal=\"instant\"", "soil.dilatancy_model=\"critical_state\"",
+                                      "soil.initial_solid_fraction=0.55"};
+        sets.insert(sets.end(), more.begin(), more.end());
+        Solver solver(submerged_case(sets));
+        solver.initialise();
+        std::vector<double> x0(solver.soil().size()), y0(x0.size());
+        for (std::size_t i = 0; i < x0.size(); ++i) {
+            x0[static_cast<std::size_t>(solver.soil().id[i])] = solver.soil().x[0][i];
+            y0[static_cast<std::size_t>(solver.soil().id[i])] = solver.soil().x[1][i];
+        }
+        solver.release();
+        while (solver.time() < 0.06 - 1e-12)
+            solver.step(0.06 - solver.time());
+        double sum = 0.0;
+        for (std::size_t i = 0; i < x0.size(); ++i) {
+            const auto k = static_cast<std::size_t>(solver.soil().id[i]);
+            sum += std::hypot(solver.soil().x[0][i] - x0[k], solver.soil().x[1][i] - y0[k]);
+        }
+        return sum / static_cast<double>(x0.size());
+    };
+    const double plain = mean_displacement({});
+    const double rate = mean_displacement({"soil.rate_dependence=viscous_number"});
+    EXPECT_GT(plain, 5e-4) << "the column collapses";
+    EXPECT_LT(rate, plain) << "mean displacement with the rate terms " << rate << " m, without " << plain << " m";
+}
+
 TEST(TwoFluidSolver, WallRepulsionActsOnlyOnPoreWaterSinkingIntoTheFloor) {
     // At rest the walls' repulsion (models/wall_repulsion.hpp) must not touch a single acceleration; a water
     // particle of the column's bottom row moved down to 0.1 dx above the floor must feel Monaghan's force

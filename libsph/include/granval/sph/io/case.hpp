@@ -29,6 +29,9 @@ enum class DilatancyFraction { state, packing };
 /// The solid fraction the pore water sees: the grains' real volume rho_s / rho~_s, or phi of Eq. (8).
 enum class VolumeFraction { kinematic, dilatancy_state };
 enum class GateRemoval { instant, lifted, kept };
+/// none: the paper's rate-independent skeleton; viscous_number: friction and phi_eq depend on I_v
+/// (models/viscous_rheology.hpp; not in the paper's model).
+enum class RateDependence { none, viscous_number };
 /// The soil's condition at the gate: that of the tank walls (soil.wall_condition), a smooth or a rough gate.
 enum class GateWallCondition { walls, free_slip, no_slip };
 
@@ -53,6 +56,8 @@ struct SoilSpec {
         PlasticPotential::eq8; ///< Eq. 3 as printed, or dilating at Eq. 8's rate
     DilatancyFraction dilatancy_fraction = DilatancyFraction::state;
     double equilibrium_solid_fraction = 0.58, k3 = 4.0;
+    RateDependence rate_dependence = RateDependence::none;
+    double rheology_delta_mu = 0.38, rheology_i0 = 0.005; ///< mu_2 - mu_1 and I_0 of Boyer et al. 2011
 };
 
 /// The interaction of a submerged column with its pore water (Wang et al. 2017 Eqs. 13-15).

@@ -20,6 +20,7 @@
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/models/side_wall_friction.hpp"
+#include "granval/sph/models/viscous_rheology.hpp"
 #include "granval/sph/operators/soil_operators.hpp"
 #include "granval/sph/operators/soil_wall_boundary.hpp"
 #include "granval/sph/solvers/soil_state.hpp"
@@ -65,6 +66,10 @@ public:
           floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
           side_walls_(SideWallFriction<Real>::from(c.soil.side_wall_friction, c.tank_width)),
           critical_state_(c.soil.dilatancy_model == DilatancyModel::critical_state),
+          rate_dependent_(c.soil.rate_dependence == RateDependence::viscous_number),
+          rheology_(ViscousRheology<Real>::from(static_cast<Real>(c.soil.rheology_delta_mu),
+                                                static_cast<Real>(c.soil.rheology_i0),
+                                                static_cast<Real>(c.submerged() ? c.dynamic_viscosity : 0.0))),
           packing_dilatancy_(c.soil.dilatancy_fraction == DilatancyFraction::packing),
           initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
           inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
@@ -392,16 +397,23 @@ private:
 #pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
         for (std::size_t i = 0; i < n; ++i) {
             // Critical state: this particle's psi from its phi (Eq. 10), theta + psi in the yield function
-            // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8).
-            const FlowAngles<Real> angles =
-                critical_state_ ? dilatancy_.angles(dilatancy_fraction(i), model_.friction_angle)
-                                : model_.angles();
+            // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8). With the rate
+            // option, theta and phi_eq are those at this particle's viscous number (viscous_rheology.hpp).
+            CriticalStateDilatancy<Real> dilatancy = dilatancy_;
+            Real theta = model_.friction_angle;
+            if (rate_dependent_) {
+                const Real iv = rheology_.viscous_number(strain_rate(L_[i]), state_.stress[i]);
+                theta = rheology_.friction_angle(theta, iv, dilatancy_.phi_eq);
+                dilatancy.phi_eq = ViscousRheology<Real>::critical_fraction(dilatancy_.phi_eq, iv);
+            }
+            const FlowAngles<Real> angles = critical_state_ ? dilatancy.angles(dilatancy_fraction(i), theta)
+                                                            : FlowAngles<Real>{theta, model_.dilatancy_angle};
             const StressUpdate<Real> u = model_.update(state_.stress[i], L_[i], dt, angles);
             state_.stress[i] = u.stress;
             state_.plastic_strain[i] += u.plastic_shear_strain;
             if (critical_state_)
                 state_.solid_fraction[i] =
-                    dilatancy_.evolve(state_.solid_fraction[i], u.plastic_shear_strain / dt, dt);
+                    dilatancy.evolve(state_.solid_fraction[i], u.plastic_shear_strain / dt, dt);
         }
     }
 
@@ -487,6 +499,8 @@ private:
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     SideWallFriction<Real> side_walls_; ///< the tank's side walls out of the plane (soil.side_wall_friction)
     bool critical_state_;
+    bool rate_dependent_;           ///< soil.rate_dependence = viscous_number
+    ViscousRheology<Real> rheology_; ///< mu(I_v), phi_eq(I_v) (viscous_rheology.hpp)
     bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
     Real initial_packing_, inv_grain_density_;
     CriticalStateDilatancy<Real> dilatancy_;
