@@ -1,12 +1,15 @@
 # granval::vision: granular surface profiles h(x, t), the front and the release instant from side-view
 # footage, and synthetic footage with known truth to check the extraction against.
-find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d ml)
 add_library(granval_vision
   src/calibration.cpp
   src/video_source.cpp
   src/rectifier.cpp
   src/background_model.cpp
   src/surface_locator.cpp
+  src/grain_classifier.cpp
+  src/bead_surface.cpp
+  src/learned_segmentation.cpp
   src/front_release.cpp
   src/temporal_filter.cpp
   src/overlay_writer.cpp

@@ -130,10 +130,27 @@ Schema make_schema() {
            .default_value = std::int64_t{1},
            .min = -1.0,
            .max = 1.0});
+    s.add({.key = "tank.grain_diameter",
+           .kind = Kind::Real,
+           .unit = "m",
+           .doc =
+               "bead (grain) diameter; sizes the learned segmentation's features, closing and gap rules; 0: "
+               "not given (the brightness-ratio segmentation is used)",
+           .default_value = 0.0,
+           .min = 0.0,
+           .max = 0.1});
+    s.add({.key = "tank.column_height",
+           .kind = Kind::Real,
+           .unit = "m",
+           .doc = "height of the standing column in the first frame; grains are learned below it, background "
+                  "above it; 0: unknown (grains are learned in the lower half of the region analysed)",
+           .default_value = 0.0,
+           .min = 0.0});
     s.add({.key = "video.synthetic",
            .kind = Kind::Boolean,
-           .doc = "true for footage rendered by granval render (known truth, not laboratory footage); reports "
-                  "built from it say so in their heading",
+           .doc =
+               "true for footage rendered by granval render (known truth, not laboratory footage); reports "
+               "built from it say so in their heading",
            .default_value = false});
     s.add({.key = "video.fps",
            .kind = Kind::Real,
@@ -154,6 +171,21 @@ Schema make_schema() {
            .default_value = std::int64_t{8},
            .min = 2.0,
            .max = 64.0});
+    s.add({.key = "segmentation.method",
+           .kind = Kind::Choice,
+           .doc = "grain/background segmentation: \"ratio\" (brightness ratio to still frames), \"gmm\" or "
+                  "\"forest\" (learned from the first frame, needs tank.grain_diameter); \"auto\": gmm when "
+                  "tank.grain_diameter is given, ratio otherwise",
+           .default_value = std::string("auto"),
+           .choices = {"auto", "ratio", "gmm", "forest"}});
+    s.add({.key = "segmentation.closing_beads",
+           .kind = Kind::Real,
+           .unit = "beads",
+           .doc = "learned segmentation: diameter of the closing disc joining beads across the gaps between "
+                  "them, in bead diameters",
+           .default_value = 0.5,
+           .min = 0.0,
+           .max = 3.0});
     s.add({.key = "segmentation.smoothing_px",
            .kind = Kind::Real,
            .unit = "px",
@@ -192,6 +224,14 @@ Schema make_schema() {
            .default_value = 0.002,
            .min = 0.0,
            .min_exclusive = true});
+    s.add({.key = "front.max_gap_beads",
+           .kind = Kind::Real,
+           .unit = "beads",
+           .doc = "gaps in the profile (samples at or below front.min_height) shorter than this many bead "
+                  "diameters do not end the pile; used when tank.grain_diameter is given",
+           .default_value = 2.0,
+           .min = 0.0,
+           .max = 20.0});
     s.add({.key = "release.band",
            .kind = Kind::Real,
            .unit = "m",
@@ -465,6 +505,8 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
         throw Error(source_name + ": tank.gate_x = " + config::format_real(cal.gate_x) +
                     " m lies outside the region analysed [" + config::format_real(cal.x_min) + ", " +
                     config::format_real(cal.x_max) + "] m");
+    cal.grain_diameter = c.real("tank.grain_diameter");
+    cal.column_height = c.real("tank.column_height");
     cal.fps = c.real("video.fps");
     const std::vector<double>& m = c.list("masks.rects");
     if (m.size() % 4)
@@ -475,6 +517,15 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
                                static_cast<int>(m[i + 3]));
     ExtractionSettings& s = cal.settings;
     s.background_frames = static_cast<int>(c.integer("segmentation.background_frames"));
+    s.method = c.string("segmentation.method");
+    if (s.method == "auto") s.method = cal.grain_diameter > 0 ? "gmm" : "ratio";
+    if (s.method != "ratio" && !(cal.grain_diameter > 0))
+        throw Error(
+            source_name + ": segmentation.method = \"" + s.method +
+            "\" learns the grains at the bead scale, but tank.grain_diameter is missing or 0; expected "
+            "the bead diameter in m (e.g. 0.006)");
+    s.closing_beads = c.real("segmentation.closing_beads");
+    s.front_max_gap = cal.grain_diameter * c.real("front.max_gap_beads");
     s.smoothing_px = c.real("segmentation.smoothing_px");
     s.column_width_px = static_cast<int>(c.integer("segmentation.column_width_px"));
     s.min_gap_px = static_cast<int>(c.integer("segmentation.min_gap_px"));

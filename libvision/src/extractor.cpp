@@ -2,6 +2,7 @@
 
 #include "granval/core/error.hpp"
 #include "granval/vision/background_model.hpp"
+#include "granval/vision/learned_segmentation.hpp"
 #include "granval/vision/overlay_writer.hpp"
 #include "granval/vision/rectifier.hpp"
 #include "granval/vision/surface_locator.hpp"
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 
 namespace granval::vision {
@@ -57,7 +59,8 @@ double changed_fraction(const cv::Mat& diff) {
 
 std::string settings_text(const ExtractionSettings& s) {
     std::ostringstream o;
-    o << "background_frames=" << s.background_frames << " smoothing_px=" << s.smoothing_px
+    o << "method=" << s.method << " closing_beads=" << s.closing_beads << " front_max_gap=" << s.front_max_gap
+      << " background_frames=" << s.background_frames << " smoothing_px=" << s.smoothing_px
       << " column_width_px=" << s.column_width_px << " min_gap_px=" << s.min_gap_px
       << " min_contrast=" << s.min_contrast << " front_min_height=" << s.front_min_height
       << " release_band=" << s.release_band << " release_sigma=" << s.release_sigma
@@ -95,21 +98,30 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
 
     // 1. Background frames.
     std::vector<cv::Mat> still;
-    std::vector<cv::Mat> still_bgr; // kept only for the overlay
+    std::vector<cv::Mat> still_bgr; // kept for the overlay and the learned segmentation
+    const bool learned = set.method != "ratio";
     cv::Mat frame, grey;
     std::int64_t last_index = -1;
     PrefetchingReader reader(src); // decoding overlaps the measurement
     while (static_cast<int>(still.size()) < set.background_frames && reader.next(frame, last_index)) {
         grid.rectify(frame, grey);
         still.push_back(grey.clone());
-        if (opt.overlay) still_bgr.push_back(frame.clone());
+        if (opt.overlay || learned) still_bgr.push_back(frame.clone());
         reader.recycle(std::move(frame));
     }
     if (static_cast<int>(still.size()) < set.background_frames)
         throw Error(where + ": the clip has only " + std::to_string(still.size()) +
                     " frames; expected more than segmentation.background_frames = " +
                     std::to_string(set.background_frames) + " still frames before the release");
-    const BackgroundModel background(still, grid, cal, where);
+    std::optional<BackgroundModel> background;
+    std::optional<LearnedSegmentation> segmentation;
+    cv::Mat colour;
+    if (learned) {
+        grid.rectify_colour(still_bgr.front(), colour);
+        segmentation.emplace(cal, grid, colour, where);
+    } else {
+        background.emplace(still, grid, cal, where);
+    }
     const SurfaceLocator locator(set, grid.mask());
 
     std::unique_ptr<OverlayWriter> overlay;
@@ -120,7 +132,8 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         kept_frames.push_back(f.index);
         out.h.insert(out.h.end(), f.h.begin(), f.h.end());
         out.confidence.insert(out.confidence.end(), f.confidence.begin(), f.confidence.end());
-        out.front.push_back(front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction));
+        out.front.push_back(
+            front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction, set.front_max_gap));
     });
 
     double live_threshold = std::numeric_limits<double>::infinity();
@@ -140,8 +153,13 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             res.change.push_back(changed_fraction(diff));
         }
         g(band).copyTo(previous);
-        background.foreground(g, fraction);
-        locator.locate(fraction, columns, samples);
+        if (segmentation) {
+            grid.rectify_colour(*bgr, colour);
+            segmentation->locate(colour, columns, samples);
+        } else {
+            background->foreground(g, fraction);
+            locator.locate(fraction, columns, samples);
+        }
         ProfileFrame pf;
         pf.index = index;
         pf.h.resize(columns.size());
@@ -153,7 +171,8 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             rows[c] = s.found ? (s.grains ? s.row : grid.rows() - 1.0) : nan;
         }
         if (overlay && bgr) {
-            const double fx = front_position(out.x, pf.h.data(), set.front_min_height, cal.flow_direction);
+            const double fx = front_position(out.x, pf.h.data(), set.front_min_height, cal.flow_direction,
+                                             set.front_max_gap);
             const bool marker = !live_released && res.change.back() > live_threshold;
             live_released = live_released || marker;
             std::ostringstream label;
@@ -165,7 +184,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         filter.push(std::move(pf));
     };
     for (std::size_t k = 0; k < still.size(); ++k)
-        process(static_cast<std::int64_t>(k), still[k], opt.overlay ? &still_bgr[k] : nullptr);
+        process(static_cast<std::int64_t>(k), still[k], still_bgr.empty() ? nullptr : &still_bgr[k]);
     {
         double mean = 0;
         for (double c : res.change)
@@ -228,13 +247,22 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     out.provenance["truncated"] =
         res.truncated ? "yes, last good frame " + std::to_string(res.frames_read - 1) : "no";
     out.provenance["calibration_file"] = cal.source;
-    if (cal.synthetic) out.provenance["synthetic"] = "rendered by granval render: known truth, not laboratory footage";
+    if (cal.synthetic)
+        out.provenance["synthetic"] = "rendered by granval render: known truth, not laboratory footage";
     out.provenance["calibration"] = cal.toml_text;
     out.provenance["calibration_method"] = cal.method;
     out.provenance["reprojection_rms_px"] = config::format_real(cal.reprojection_rms_px);
     out.provenance["thresholds"] = settings_text(set);
     out.provenance["t0_method"] = t0_method;
-    out.provenance["grain_ratio"] = config::format_real(background.grain_ratio());
+    out.provenance["segmentation"] = set.method;
+    if (background) out.provenance["grain_ratio"] = config::format_real(background->grain_ratio());
+    if (segmentation) {
+        const Separation& sep = segmentation->separation();
+        out.provenance["grain_diameter_m"] = config::format_real(cal.grain_diameter);
+        out.provenance["classifier_held_out_accuracy"] = config::format_real(sep.held_out_accuracy);
+        out.provenance["grain_background_contrast"] = "brightness " + config::format_real(sep.brightness) +
+                                                      ", texture " + config::format_real(sep.texture);
+    }
     out.provenance["pixel_size_m"] = config::format_real(grid.dy());
     out.provenance["extractor"] = std::string("granval ") + GRANVAL_VERSION + " libvision";
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -7,7 +7,8 @@
 
 namespace granval::vision {
 
-double front_position(const std::vector<double>& x, const double* h, double min_height, int flow_direction) {
+double front_position(const std::vector<double>& x, const double* h, double min_height, int flow_direction,
+                      double max_gap) {
     const auto n = static_cast<std::ptrdiff_t>(x.size());
     const double nan = std::numeric_limits<double>::quiet_NaN();
     std::ptrdiff_t summit = -1;
@@ -22,9 +23,22 @@ double front_position(const std::vector<double>& x, const double* h, double min_
             last = i;
             continue;
         }
-        // One low sample with the pile going on behind it is a dropout, not the end of the pile.
+        // One low sample with the pile going on behind it is a dropout, not the end of the pile; so is a
+        // run of low samples shorter than max_gap.
         const std::ptrdiff_t next = i + step;
         if (next >= 0 && next < n && std::isfinite(h[next]) && h[next] > min_height) continue;
+        std::ptrdiff_t resume = -1;
+        for (std::ptrdiff_t k = next; max_gap > 0 && k >= 0 && k < n; k += step) {
+            if (std::abs(x[static_cast<std::size_t>(k)] - x[static_cast<std::size_t>(last)]) > max_gap) break;
+            if (std::isfinite(h[k]) && h[k] > min_height) {
+                resume = k;
+                break;
+            }
+        }
+        if (resume >= 0) {
+            i = resume - step; // the loop steps onto the resumed pile
+            continue;
+        }
         if (i != last + step) return x[static_cast<std::size_t>(last)]; // unknown samples in between
         const double ha = h[last], hb = h[i];
         const double xa = x[static_cast<std::size_t>(last)], xb = x[static_cast<std::size_t>(i)];

@@ -64,6 +64,13 @@ void Rectifier::rectify(const cv::Mat& bgr, cv::Mat& grey) const {
     }
 }
 
+void Rectifier::rectify_colour(const cv::Mat& bgr, cv::Mat& out) const {
+    if (crop_)
+        bgr(roi_).copyTo(out);
+    else
+        cv::remap(bgr, out, map_fast1_, map_fast2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
 cv::Point2d Rectifier::to_recorded(double col, double row) const {
     if (crop_) return {roi_.x + col, roi_.y + row};
     return cal_->tank_to_recorded({x_of_col(col), y_of_row(row)});

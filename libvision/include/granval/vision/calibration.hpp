@@ -28,6 +28,9 @@ struct LensModel {
 /// Thresholds and switches of the extraction (section [segmentation], [front], [release], [temporal]).
 struct ExtractionSettings {
     int background_frames = 8;         ///< still frames before the release forming the background model
+    std::string method = "ratio";      ///< segmentation: "ratio", "gmm" or "forest" ("auto" resolved)
+    double closing_beads = 0.5;        ///< learned segmentation: closing disc diameter, beads
+    double front_max_gap = 0.0;        ///< m, profile gaps shorter than this do not end the pile
     double smoothing_px = 1.0;         ///< sigma of the vertical Gaussian applied to each column's profile
     int column_width_px = 1;           ///< image columns averaged per output sample
     int min_gap_px = 4;                ///< a surface must be followed by this many background rows (bubbles)
@@ -53,6 +56,8 @@ public:
     double gate_x = 0.0;             ///< m, the column face (gate) at release
     double gate_width = 0.003;       ///< m, thickness of the gate plate seen edge-on, on the downstream side
     int flow_direction = +1;
+    double grain_diameter = 0.0; ///< m, bead diameter (tank.grain_diameter); 0: not given
+    double column_height = 0.0;  ///< m, height of the standing column in the first frame; 0: unknown
     double fps = 0.0;            ///< frames per second; 0: from the video file
     bool synthetic = false;      ///< rendered by granval render, not filmed (video.synthetic)
     std::vector<cv::Rect> masks; ///< image px: ignored regions (timestamps, labels)

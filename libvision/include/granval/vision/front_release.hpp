@@ -3,7 +3,8 @@
 // Front: the farthest point, in the flow direction, of the pile connected to its summit where it is higher
 // than min_height; linearly interpolated between the last sample above and the first at or below. Unknown
 // samples (NaN, e.g. behind the gate) neither extend nor end the pile: the front stays at the last known one.
-// A single low sample with the pile going on after it (a dropout) does not end the pile either.
+// A single low sample with the pile going on after it (a dropout) does not end the pile either, nor does a
+// run of low samples shorter than max_gap (m; gaps between beads near a one-bead-thick front).
 // Release: the fraction of a band around the gate that changed since the previous frame by more than five
 // noise deviations of that frame (the gate lifting, then the grains leaving the column; noise and compression
 // artefacts stay below). It is still before the release; the release is the first frame whose change exceeds
@@ -20,7 +21,8 @@
 namespace granval::vision {
 
 /// Front position (m) of one profile; NaN where no sample exceeds min_height.
-double front_position(const std::vector<double>& x, const double* h, double min_height, int flow_direction);
+double front_position(const std::vector<double>& x, const double* h, double min_height, int flow_direction,
+                      double max_gap = 0.0);
 
 struct ReleaseEstimate {
     double t0 = 0.0;                 ///< s, video time

@@ -16,6 +16,8 @@ public:
 
     /// Grey rectified view of a BGR frame (8 bit, rows() x cols()).
     void rectify(const cv::Mat& bgr, cv::Mat& grey) const;
+    /// Colour (BGR) rectified view of a BGR frame.
+    void rectify_colour(const cv::Mat& bgr, cv::Mat& out) const;
 
     [[nodiscard]] int cols() const { return cols_; }
     [[nodiscard]] int rows() const { return rows_; }
