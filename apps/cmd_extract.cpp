@@ -15,7 +15,7 @@ void add_extract_command(CLI::App& app) {
     struct Args {
         std::string video, calibration, out, overlay, csv;
         std::vector<std::string> overrides;
-        double t0 = -1.0;
+        std::string t0 = "";
         int every = 1;
     };
     auto args = std::make_shared<Args>();
@@ -26,7 +26,10 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--overlay", args->overlay,
                     "QA video with the surface, front and release drawn (.avi or .mp4)");
     cmd->add_option("--csv", args->csv, "also write the series as CSV");
-    cmd->add_option("--t0", args->t0, "release time in video time, s (skips the detection)");
+    cmd->add_option(
+        "--t0", args->t0,
+        "release time in video time, s (negative: before the first frame; skips the detection), or "
+        "'auto' to detect it even when the calibration gives release.t0");
     cmd->add_option("--every", args->every, "keep every n-th frame")->check(CLI::PositiveNumber);
     cmd->add_option("--set", args->overrides, "override a calibration key: section.key=value");
     cmd->callback([args] {
@@ -35,7 +38,20 @@ void add_extract_command(CLI::App& app) {
         opt.video = args->video;
         if (!args->overlay.empty()) opt.overlay = args->overlay;
         opt.every = args->every;
-        opt.t0 = args->t0;
+        if (args->t0 == "auto") {
+            opt.detect_t0 = true;
+        } else if (!args->t0.empty()) {
+            std::size_t used = 0;
+            double v = 0;
+            try {
+                v = std::stod(args->t0, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != args->t0.size() || !std::isfinite(v))
+                throw Error("--t0 '" + args->t0 + "': expected seconds (e.g. 0.25 or -0.03) or 'auto'");
+            opt.t0 = v;
+        }
         opt.warn = [](const std::string& m) { std::cerr << "granval: warning: " << m << "\n"; };
         const vision::ExtractResult r = vision::extract_profiles(cal, opt);
         write_profile_series(args->out, r.series);
@@ -46,8 +62,9 @@ void add_extract_command(CLI::App& app) {
         std::cout << "extract: " << r.frames_read << " frames (" << r.series.nt() << " kept) x "
                   << r.series.nx() << " columns in " << r.seconds << " s ("
                   << static_cast<double>(r.frames_read) / r.seconds << " fps)\n  release t0 = " << r.series.t0
-                  << " s (" << r.series.provenance.at("t0_method") << ")\n  unknown samples " << unknown
-                  << " of " << r.series.h.size() << "\n  -> " << args->out << "\n";
+                  << " s (" << r.series.provenance.at("t0_method") << ")\n  segmentation "
+                  << r.series.provenance.at("segmentation") << "\n  unknown samples " << unknown << " of "
+                  << r.series.h.size() << "\n  -> " << args->out << "\n";
     });
 }
 

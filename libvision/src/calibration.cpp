@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -256,8 +257,8 @@ Schema make_schema() {
     s.add({.key = "release.t0",
            .kind = Kind::Real,
            .unit = "s",
-           .doc = "release time in video time; negative: detected automatically",
-           .default_value = -1.0});
+           .doc = "release time in video time (negative: before the first frame); not given (nan): detected",
+           .default_value = std::numeric_limits<double>::quiet_NaN()});
     s.add({.key = "temporal.window",
            .kind = Kind::Integer,
            .unit = "frames",
@@ -366,6 +367,15 @@ cv::Matx33d scale_calibration(const std::vector<cv::Point2d>& ruler, double spac
                     " px apart; expected two distinct points on the floor line");
     const double s = span_m / span_px; // m per px
     const cv::Point2d u = along / floor_len;
+    const double tilt = std::atan2(std::abs(u.y), std::abs(u.x)) * 180.0 / CV_PI;
+    if (tilt > 45.0) {
+        std::ostringstream msg;
+        msg << where << ": the points of 'scale.floor' (" << floor[0] << ", " << floor[1]
+            << ") give a floor line " << tilt
+            << " degrees from the image horizontal: degenerate floor points; expected two points along the "
+               "floor line of a side view, the second further along tank +x";
+        throw Error(msg.str());
+    }
     const cv::Point2d n(u.y, -u.x); // image direction of tank +y (up)
     // tank = s * [u; n] (p - f0) + (origin_x, 0)
     cv::Matx33d h(s * u.x, s * u.y, 0, s * n.x, s * n.y, 0, 0, 0, 1);

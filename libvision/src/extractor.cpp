@@ -127,7 +127,11 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     std::unique_ptr<OverlayWriter> overlay;
     if (opt.overlay) overlay = std::make_unique<OverlayWriter>(*opt.overlay, src.fps(), src.frame_size());
 
+    std::vector<double> runout; // per frame: distance of the front from the gate, m (NaN: no pile)
     TemporalFilter filter(set.temporal_window, grid.dy(), [&](ProfileFrame&& f) {
+        const double fx =
+            front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction, set.front_max_gap);
+        runout.push_back((fx - cal.gate_x) * cal.flow_direction);
         if (f.index % opt.every) return;
         kept_frames.push_back(f.index);
         out.h.insert(out.h.end(), f.h.begin(), f.h.end());
@@ -208,10 +212,31 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                  " cannot be decoded; last good frame " + std::to_string(res.frames_read - 1) +
                  ", the profiles up to it are kept");
 
-    // 2. The release.
-    double t0 = opt.t0 >= 0 ? opt.t0 : set.t0;
+    // 2. The release: given, before the clip (the pile had already left the column), or detected.
+    double t0 = opt.detect_t0 ? std::numeric_limits<double>::quiet_NaN() : opt.t0.value_or(set.t0);
     std::string t0_method = "given (release.t0 / --t0)";
-    if (!(t0 >= 0)) {
+    const double moved = std::max(cal.grain_diameter, set.release_band);
+    if (!std::isfinite(t0) && !runout.empty() && runout.front() > moved) {
+        const std::optional<ReleaseExtrapolation> e = extrapolate_release(runout, src.fps());
+        if (!e) {
+            std::ostringstream msg;
+            msg << where << ": the clip starts after the release (in frame 0 the front is already "
+                << runout.front() << " m past the gate) and the early runout does not grow, so t0 cannot be "
+                << "extrapolated; give the release time with --t0 SECONDS (negative: before the first frame) "
+                << "or release.t0";
+            throw Error(msg.str());
+        }
+        t0 = e->t0;
+        res.release_before_clip = true;
+        res.t0_uncertainty = e->uncertainty;
+        std::ostringstream m;
+        m << "before the clip: the front is " << runout.front() << " m past the gate in frame 0; t0 = " << t0
+          << " s +- " << e->uncertainty << " s extrapolated from the runout of frames 0.." << e->frames - 1;
+        t0_method = m.str();
+        opt.warn(where + ": the clip starts after the release; " + t0_method +
+                 "; give --t0 SECONDS if the release time is known");
+    }
+    if (!std::isfinite(t0)) {
         const auto r = detect_release(res.change, set.background_frames, src.fps(), set);
         if (!r) {
             std::size_t kmax = 0;
@@ -224,7 +249,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                 << "), below the threshold of the still frames plus "
                 << "release.min_change = " << set.release_min_change
                 << "; the clip may start after the release or show no collapse; give the release time with "
-                   "--t0 SECONDS or release.t0";
+                   "--t0 SECONDS (negative: before the first frame) or release.t0";
             throw Error(msg.str());
         }
         res.release = *r;
@@ -232,6 +257,23 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         t0 = r->t0;
         t0_method =
             "detected: change in the gate band, first changed frame " + std::to_string(r->first_changed);
+    }
+    // A pile that moved while its front never passed the gate flowed against tank.flow_direction.
+    if (out.nt() >= 2 && !runout.empty()) {
+        double farthest = -std::numeric_limits<double>::infinity(), change = 0;
+        for (double r : runout)
+            if (std::isfinite(r)) farthest = std::max(farthest, r);
+        int n = 0;
+        for (std::size_t i = 0; i < out.nx(); ++i) {
+            const double a = out.h[i], b = out.h[(out.nt() - 1) * out.nx() + i];
+            if (std::isfinite(a) && std::isfinite(b)) change += std::abs(b - a), ++n;
+        }
+        change = n ? change / n : 0.0;
+        if (farthest <= moved && change > 0.5 * moved)
+            opt.warn(where + ": the pile moved (mean height change " + config::format_real(change) +
+                     " m) but its front never passed the gate at x = " + config::format_real(cal.gate_x) +
+                     " m in tank.flow_direction = " + std::to_string(cal.flow_direction) +
+                     "; the grains may flow the other way: check tank.flow_direction");
     }
     out.t0 = t0;
     for (std::int64_t k : kept_frames)
@@ -254,6 +296,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     out.provenance["reprojection_rms_px"] = config::format_real(cal.reprojection_rms_px);
     out.provenance["thresholds"] = settings_text(set);
     out.provenance["t0_method"] = t0_method;
+    if (res.release_before_clip) out.provenance["t0_uncertainty_s"] = config::format_real(res.t0_uncertainty);
     out.provenance["segmentation"] = set.method;
     if (background) out.provenance["grain_ratio"] = config::format_real(background->grain_ratio());
     if (segmentation) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace granval::vision {
@@ -45,6 +46,34 @@ double front_position(const std::vector<double>& x, const double* h, double min_
         return xa + (ha - min_height) / (ha - hb) * (xb - xa);
     }
     return x[static_cast<std::size_t>(last)];
+}
+
+std::optional<ReleaseExtrapolation> extrapolate_release(const std::vector<double>& runout, double fps) {
+    // Least-squares line v = a + b t over the first frames with a known runout.
+    std::vector<double> t, r;
+    for (std::size_t k = 0; k < runout.size() && t.size() < 4; ++k)
+        if (std::isfinite(runout[k])) t.push_back(static_cast<double>(k) / fps), r.push_back(runout[k]);
+    if (t.size() < 2) return std::nullopt;
+    const auto line_root = [&](const std::vector<double>& v) -> std::optional<double> {
+        const auto n = static_cast<double>(t.size());
+        double st = 0, sv = 0, stt = 0, stv = 0;
+        for (std::size_t i = 0; i < t.size(); ++i)
+            st += t[i], sv += v[i], stt += t[i] * t[i], stv += t[i] * v[i];
+        const double det = n * stt - st * st;
+        const double b = (n * stv - st * sv) / det, a = (sv - b * st) / n;
+        if (!(b > 0)) return std::nullopt;
+        return -a / b;
+    };
+    std::vector<double> root(r.size());
+    for (std::size_t i = 0; i < r.size(); ++i)
+        root[i] = std::sqrt(std::max(0.0, r[i]));
+    const std::optional<double> linear = line_root(r), accelerated = line_root(root);
+    if (!linear || !accelerated) return std::nullopt;
+    ReleaseExtrapolation e;
+    e.t0 = 0.5 * (*linear + *accelerated);
+    e.uncertainty = 0.5 * std::abs(*linear - *accelerated) + 0.5 / fps;
+    e.frames = static_cast<int>(t.size());
+    return e;
 }
 
 std::optional<ReleaseEstimate> detect_release(const std::vector<double>& change, int still_frames, double fps,

@@ -33,6 +33,19 @@ expect 2 "no grains found" -- "$granval" extract "$work/blank" --calibration "$c
 "$granval" render --analytic dry --duration 0 --still-frames 30 --out "$work/still" >/dev/null || exit 1
 expect 2 "no release detected" -- "$granval" extract "$work/still/clip.avi" --calibration "$work/still/CAL.toml" --out "$work/x.h5"
 expect 0 "release t0 = 0.1 s (given" -- "$granval" extract "$work/still/clip.avi" --calibration "$work/still/CAL.toml" --t0 0.1 --out "$work/x.h5"
+# A release before the first frame can be given; 'auto' detects; anything else is refused.
+expect 0 "release t0 = -0.05 s (given" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" --t0 -0.05 --out "$work/x.h5"
+expect 0 "(detected" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" --t0 auto --set release.t0=0.3 --out "$work/x.h5"
+expect 2 "expected seconds" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" --t0 soon --out "$work/x.h5"
+# Learned segmentation: the grain diameter missing; a column region without grains. Nothing is written.
+expect 2 "tank.grain_diameter is missing or 0" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" \
+    --set segmentation.method=gmm --out "$work/learned.h5"
+expect 2 "cannot be told from the background" -- "$granval" extract "$work/blank" --calibration "$cal" \
+    --set tank.grain_diameter=0.004 --out "$work/learned.h5"
+test ! -e "$work/learned.h5" || { echo "FAIL: a profile series was written for a failed extraction"; fail=1; }
+# Floor points along a vertical line are named as degenerate, not as a region outside the frame.
+expect 2 "degenerate floor points" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" \
+    --set 'scale.floor=[[10.0, 270.0], [10.0, 100.0]]' --out "$work/x.h5"
 # Truncated: cut the file; the frames before the cut are kept.
 cp "$work/ok/clip.avi" "$work/cut.avi"
 truncate -s $(( $(stat -c %s "$work/cut.avi") * 2 / 3 )) "$work/cut.avi"

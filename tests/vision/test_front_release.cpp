@@ -50,3 +50,19 @@ TEST(Release, NeverCrossedIsNothing) {
         still[k] += 0.01 * static_cast<double>(k % 3);
     EXPECT_FALSE(detect_release(still, 8, 500.0, {}).has_value());
 }
+
+TEST(Release, ExtrapolatedBackWhenTheClipStartsAfterIt) {
+    // Runout of a front accelerating from rest at 2 m/s^2 from t0 = -0.02 s, seen from frame 0 at 30 fps.
+    const double fps = 30, t0 = -0.02;
+    std::vector<double> r;
+    for (int k = 0; k < 6; ++k)
+        r.push_back(0.5 * 2.0 * std::pow(k / fps - t0, 2));
+    const auto e = extrapolate_release(r, fps);
+    ASSERT_TRUE(e.has_value());
+    EXPECT_LT(e->t0, 0.0);
+    EXPECT_LE(std::abs(e->t0 - t0), e->uncertainty);
+    EXPECT_LT(e->uncertainty, 1.0 / fps);
+    EXPECT_EQ(e->frames, 4);
+    // A runout that does not grow gives no estimate.
+    EXPECT_FALSE(extrapolate_release({0.02, 0.02, 0.019, 0.02}, fps).has_value());
+}

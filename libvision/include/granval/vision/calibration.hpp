@@ -9,6 +9,7 @@
 #include "granval/core/schema.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -39,8 +40,8 @@ struct ExtractionSettings {
     double release_band = 0.012;       ///< m, half-width of the band around the gate watched for the release
     double release_sigma = 8.0;        ///< release: change above baseline by this many baseline deviations
     double release_min_change = 0.002; ///< least fraction of the band changing counted as the release
-    double t0 = -1.0;                  ///< s, release time in video time; < 0: detect automatically
-    int temporal_window = 3;           ///< 1 (none), 3 or 5: centred median over frames
+    double t0 = std::numeric_limits<double>::quiet_NaN(); ///< s, release in video time; NaN: detect
+    int temporal_window = 3;                              ///< 1 (none), 3 or 5: centred median over frames
 };
 
 class Calibration {

@@ -22,7 +22,10 @@ struct ExtractOptions {
     std::filesystem::path video;
     std::optional<std::filesystem::path> overlay; ///< QA video (.avi: MJPEG, else mp4v)
     int every = 1;                                ///< keep every n-th frame in the result
-    double t0 = -1.0; ///< s, release in video time; < 0: calibration, else detected
+    /// s, release in video time (any sign: negative is before the first frame); unset: release.t0 when the
+    /// calibration gives it, else detected. detect_t0 forces the detection ("--t0 auto").
+    std::optional<double> t0;
+    bool detect_t0 = false;
     std::function<void(const std::string&)> warn = [](const std::string&) {};
 };
 
@@ -31,6 +34,8 @@ struct ExtractResult {
     std::int64_t frames_read = 0;
     bool truncated = false;
     bool release_detected = false;
+    bool release_before_clip = false; ///< the pile had left the column in the first frame
+    double t0_uncertainty = 0.0;      ///< s, of an extrapolated t0
     ReleaseEstimate release;
     std::vector<double>
         change;              ///< per frame: fraction of the gate band that changed since the previous frame

@@ -30,6 +30,17 @@ struct ReleaseEstimate {
     double baseline = 0.0, threshold = 0.0;
 };
 
+struct ReleaseExtrapolation {
+    double t0 = 0.0;          ///< s, video time (before frame 0 when the clip starts after the release)
+    double uncertainty = 0.0; ///< s: half the spread of the two motion models, plus half a frame
+    int frames = 0;           ///< early frames used
+};
+
+/// Release of a clip that starts after it, from the runout r (m, front past the gate) of its first frames
+/// (frame k at k / fps): the runout is extrapolated back to 0 by a straight line (constant speed) and by
+/// r ~ (t - t0)^2 (constant acceleration from rest); t0 is their mean. nullopt when the runout does not grow.
+std::optional<ReleaseExtrapolation> extrapolate_release(const std::vector<double>& runout, double fps);
+
 /// Release from the per-frame change signal (one value per frame, frame k at time k / fps);
 /// the first `still_frames` are the baseline. nullopt when the threshold is never crossed.
 std::optional<ReleaseEstimate> detect_release(const std::vector<double>& change, int still_frames, double fps,
