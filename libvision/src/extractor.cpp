@@ -160,6 +160,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         if (segmentation) {
             grid.rectify_colour(*bgr, colour);
             segmentation->locate(colour, columns, samples);
+            res.escaped.push_back(segmentation->escaped());
         } else {
             background->foreground(g, fraction);
             locator.locate(fraction, columns, samples);
@@ -216,16 +217,17 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     double t0 = opt.detect_t0 ? std::numeric_limits<double>::quiet_NaN() : opt.t0.value_or(set.t0);
     std::string t0_method = "given (release.t0 / --t0)";
     const double moved = std::max(cal.grain_diameter, set.release_band);
-    if (!std::isfinite(t0) && !runout.empty() && runout.front() > moved) {
-        const std::optional<ReleaseExtrapolation> e = extrapolate_release(runout, src.fps());
-        if (!e) {
-            std::ostringstream msg;
-            msg << where << ": the clip starts after the release (in frame 0 the front is already "
-                << runout.front() << " m past the gate) and the early runout does not grow, so t0 cannot be "
-                << "extrapolated; give the release time with --t0 SECONDS (negative: before the first frame) "
-                << "or release.t0";
-            throw Error(msg.str());
-        }
+    // The ratio segmentation: a pile already past the gate in frame 0. (The learned one watches grains
+    // escaping under the plate instead, below: a bright plate can read as grains in the profile.)
+    const std::optional<ReleaseExtrapolation> e =
+        !std::isfinite(t0) && res.escaped.empty() && !runout.empty() && runout.front() > moved
+            ? extrapolate_release(runout, src.fps())
+            : std::nullopt;
+    if (!std::isfinite(t0) && res.escaped.empty() && !runout.empty() && runout.front() > moved && !e)
+        opt.warn(where + ": in frame 0 the front is already " + config::format_real(runout.front()) +
+                 " m past the gate but the early runout does not grow; the release is detected from the gate "
+                 "band instead; give --t0 SECONDS (negative: before the first frame) if it is known");
+    if (e) {
         t0 = e->t0;
         res.release_before_clip = true;
         res.t0_uncertainty = e->uncertainty;
@@ -235,6 +237,16 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         t0_method = m.str();
         opt.warn(where + ": the clip starts after the release; " + t0_method +
                  "; give --t0 SECONDS if the release time is known");
+    }
+    if (!std::isfinite(t0) && !res.escaped.empty()) {
+        // Learned segmentation: the release is when grains leave the column under the lifting plate.
+        if (const auto r = release_from_escape(res.escaped, src.fps(), 0.1)) {
+            res.release = *r;
+            res.release_detected = true;
+            t0 = r->t0;
+            t0_method = "detected: grains leave the column past the gate, first frame " +
+                        std::to_string(r->first_changed);
+        }
     }
     if (!std::isfinite(t0)) {
         const auto r = detect_release(res.change, set.background_frames, src.fps(), set);

@@ -76,6 +76,22 @@ std::optional<ReleaseExtrapolation> extrapolate_release(const std::vector<double
     return e;
 }
 
+std::optional<ReleaseEstimate> release_from_escape(const std::vector<double>& escaped, double fps,
+                                                   double threshold) {
+    const auto n = escaped.size();
+    for (std::size_t k = 1; k < n; ++k) {
+        if (!(escaped[k] > threshold && (k + 1 >= n || escaped[k + 1] > threshold))) continue;
+        const double next = k + 1 < n ? escaped[k + 1] : escaped[k];
+        const double fraction = next > 1e-9 ? std::clamp(escaped[k] / next, 0.0, 1.0) : 0.5;
+        ReleaseEstimate r;
+        r.first_changed = static_cast<std::int64_t>(k);
+        r.t0 = (static_cast<double>(k) - fraction) / fps;
+        r.threshold = threshold;
+        return r;
+    }
+    return std::nullopt;
+}
+
 std::optional<ReleaseEstimate> detect_release(const std::vector<double>& change, int still_frames, double fps,
                                               const ExtractionSettings& settings) {
     const auto n = static_cast<std::int64_t>(change.size());

@@ -12,6 +12,7 @@ namespace granval::vision {
 namespace {
 
 constexpr double kBeadWorkPx = 10.0; // bead diameter on the working grid
+constexpr double kChanged = 12.0;    // grey levels: a pixel this far from the first frame has changed
 
 const char* kind_name(ClassifierKind k) {
     return k == ClassifierKind::gmm ? "gmm" : "forest";
@@ -84,10 +85,19 @@ LearnedSegmentation::LearnedSegmentation(const Calibration& cal, const Rectifier
     const std::pair<int, int> gate_work{
         static_cast<int>(std::floor(g.first / sx_)),
         std::min(work_.width - 1, static_cast<int>(std::ceil(g.second / sx_)))};
+    // The escape box: from the column face to a bead past the plate, one bead high on the floor.
+    {
+        const double c0 = grid.col_of_x(cal.gate_x) / sx_, c1 = grid.col_of_x(gate_far + dir * d) / sx_;
+        const int j0 = std::clamp(static_cast<int>(std::floor(std::min(c0, c1))), 0, work_.width - 1);
+        const int j1 = std::clamp(static_cast<int>(std::ceil(std::max(c0, c1))), j0 + 1, work_.width);
+        const int i0 = std::clamp(static_cast<int>(std::floor(work_.height - bead_px_)), 0, work_.height - 1);
+        escape_box_ = cv::Rect(j0, i0, j1 - j0, work_.height - i0);
+    }
     BeadRules rules;
     rules.bead_px = bead_px_;
     rules.closing_beads = cal.settings.closing_beads;
-    surface_ = std::make_unique<BeadSurface>(rules, gate_work, mask, grey_.clone());
+    first_grey_ = grey_.clone();
+    surface_ = std::make_unique<BeadSurface>(rules, gate_work, mask, first_grey_);
 }
 
 void LearnedSegmentation::locate(const cv::Mat& bgr, const std::vector<int>& columns,
@@ -95,6 +105,11 @@ void LearnedSegmentation::locate(const cv::Mat& bgr, const std::vector<int>& col
     prepare(bgr);
     classifier_->probability(features_, p_);
     surface_->locate(p_, grey_, work_samples_);
+    // Grains where the first frame showed none: grain pixels that changed since the first frame.
+    cv::absdiff(grey_(escape_box_), first_grey_(escape_box_), changed_);
+    cv::bitwise_and(changed_ >= kChanged, p_(escape_box_) >= 0.5f, changed_);
+    escaped_ = static_cast<double>(cv::countNonZero(changed_)) /
+               static_cast<double>(std::max(1, escape_box_.area()));
     out.resize(columns.size());
     for (std::size_t c = 0; c < columns.size(); ++c) {
         const int jw = std::clamp(static_cast<int>(std::floor((columns[c] + 0.5) / sx_)), 0, work_.width - 1);

@@ -66,3 +66,14 @@ TEST(Release, ExtrapolatedBackWhenTheClipStartsAfterIt) {
     // A runout that does not grow gives no estimate.
     EXPECT_FALSE(extrapolate_release({0.02, 0.02, 0.019, 0.02}, fps).has_value());
 }
+
+TEST(Release, FromGrainsEscapingUnderThePlate) {
+    // Escaped fraction: nothing in frames 0-3, grains from frame 4 on (a quarter of frame 5's in frame 4).
+    const std::vector<double> escaped{0, 0, 0.01, 0, 0.1, 0.4, 0.6, 0.7};
+    const auto r = release_from_escape(escaped, 100.0, 0.05);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->first_changed, 4);
+    EXPECT_NEAR(r->t0, (4 - 0.25) / 100.0, 1e-12);
+    // A single noisy frame is not the release, nor is a clip where no grains escape.
+    EXPECT_FALSE(release_from_escape({0, 0.3, 0, 0, 0}, 100.0, 0.05).has_value());
+}

@@ -38,9 +38,10 @@ struct ExtractResult {
     double t0_uncertainty = 0.0;      ///< s, of an extrapolated t0
     ReleaseEstimate release;
     std::vector<double>
-        change;              ///< per frame: fraction of the gate band that changed since the previous frame
-    double pixel_size = 0.0; ///< m per rectified pixel
-    double seconds = 0.0;    ///< wall time of the extraction
+        change; ///< per frame: fraction of the gate band that changed since the previous frame
+    std::vector<double> escaped; ///< learned segmentation, per frame: LearnedSegmentation::escaped()
+    double pixel_size = 0.0;     ///< m per rectified pixel
+    double seconds = 0.0;        ///< wall time of the extraction
 };
 
 ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& options);

@@ -41,6 +41,12 @@ struct ReleaseExtrapolation {
 /// r ~ (t - t0)^2 (constant acceleration from rest); t0 is their mean. nullopt when the runout does not grow.
 std::optional<ReleaseExtrapolation> extrapolate_release(const std::vector<double>& runout, double fps);
 
+/// Release from the grains leaving the column (learned segmentation): the first frame k >= 1 whose escaped
+/// fraction (LearnedSegmentation::escaped) exceeds `threshold` in it and the next frame; t0 is interpolated
+/// in the interval before it from the ratio of the fractions of frames k and k + 1. nullopt when never.
+std::optional<ReleaseEstimate> release_from_escape(const std::vector<double>& escaped, double fps,
+                                                   double threshold = 0.2);
+
 /// Release from the per-frame change signal (one value per frame, frame k at time k / fps);
 /// the first `still_frames` are the baseline. nullopt when the threshold is never crossed.
 std::optional<ReleaseEstimate> detect_release(const std::vector<double>& change, int still_frames, double fps,

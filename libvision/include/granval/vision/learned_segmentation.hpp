@@ -5,7 +5,8 @@
 // surface is located by BeadSurface. Training regions from CAL: grains upstream of the gate, more than half a
 // bead from the gate and from the end of the region analysed, below tank.column_height less one bead (the
 // lower half of the region when unknown); background downstream of the gate band by more than half a bead,
-// and upstream above the column top plus one bead. Masked pixels train neither.
+// and upstream above the column top plus one bead. Masked pixels train neither. Grains escaping under the
+// lifting plate mark the release (escaped()).
 #include "granval/vision/bead_surface.hpp"
 #include "granval/vision/calibration.hpp"
 #include "granval/vision/grain_classifier.hpp"
@@ -27,6 +28,10 @@ public:
     /// Surface samples for the listed rectified-grid columns; rows in rectified-grid rows.
     void locate(const cv::Mat& bgr, const std::vector<int>& columns, std::vector<SurfaceSample>& out) const;
 
+    /// Of the last frame located: the fraction of the escape box (from the column face to a bead past the
+    /// gate plate, one bead high on the floor) holding grains where the first frame showed something else
+    /// (grey level changed by 12 or more): 0 before the release, rising as grains come out under the plate.
+    [[nodiscard]] double escaped() const { return escaped_; }
     [[nodiscard]] const Separation& separation() const { return classifier_->separation(); }
     [[nodiscard]] double bead_px() const { return bead_px_; }
     /// The last frame's grain probability on the working grid (for overlays and tests).
@@ -42,6 +47,10 @@ private:
     std::unique_ptr<BeadSurface> surface_;
     mutable cv::Mat small_, grey_, features_, p_;
     mutable std::vector<SurfaceSample> work_samples_;
+    cv::Rect escape_box_;
+    mutable double escaped_ = 0.0;
+    cv::Mat first_grey_;
+    mutable cv::Mat changed_;
 };
 
 } // namespace granval::vision
