@@ -52,6 +52,7 @@ void add_calibrate_command(CLI::App& app) {
         std::string out, chessboard, pattern = "9x6", check, roi;
         std::vector<std::string> ruler, floor, image_points, tank_points, masks;
         double spacing = 0.01, origin_x = 0.0, gate_x = 0.0, gate_width = 0.003, square = 0.01, fps = 0.0;
+        double grain_diameter = 0.0, column_height = 0.0;
         int flow_direction = 1;
         bool schema_markdown = false;
     };
@@ -73,6 +74,12 @@ void add_calibrate_command(CLI::App& app) {
     cmd->add_option("--square", a->square, "chessboard square size, m")->capture_default_str();
     cmd->add_option("--gate-x", a->gate_x, "m, x of the column face (gate)");
     cmd->add_option("--gate-width", a->gate_width, "m, gate thickness seen edge-on")->capture_default_str();
+    cmd->add_option("--grain-diameter", a->grain_diameter,
+                    "m, bead diameter: selects the learned segmentation (docs/vision.md)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--column-height", a->column_height,
+                    "m, height of the standing column in the first frame")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--flow-direction", a->flow_direction, "+1 or -1")->check(CLI::IsMember({-1, 1}));
     cmd->add_option("--roi", a->roi, "region analysed: x_min,x_max,y_max in m");
     cmd->add_option("--mask", a->masks, "ignored image region x,y,w,h in px (repeat the option)");
@@ -129,8 +136,10 @@ void add_calibrate_command(CLI::App& app) {
         }
         t << "[tank]\ngate_x = " << config::format_real(a->gate_x)
           << "\ngate_width = " << config::format_real(a->gate_width)
-          << "\nflow_direction = " << a->flow_direction << "\n[video]\nfps = " << config::format_real(a->fps)
-          << "\n";
+          << "\nflow_direction = " << a->flow_direction << "\n";
+        if (a->grain_diameter > 0) t << "grain_diameter = " << config::format_real(a->grain_diameter) << "\n";
+        if (a->column_height > 0) t << "column_height = " << config::format_real(a->column_height) << "\n";
+        t << "[video]\nfps = " << config::format_real(a->fps) << "\n";
         if (!a->masks.empty()) {
             t << "[masks]\nrects = [";
             for (std::size_t i = 0; i < a->masks.size(); ++i) {

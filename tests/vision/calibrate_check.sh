@@ -19,3 +19,9 @@ if "$granval" calibrate --image-point 0,0 --tank-point 0,0 --image-point 10,0 --
     echo "FAIL: collinear homography points accepted"; exit 1
 fi
 grep -q "collinear" "$work/err.txt"
+# The bead diameter and column height land in [tank] and select the learned segmentation.
+"$granval" calibrate --ruler 88.4,270 --ruler 384.7,270 --spacing 0.2 --floor 88.4,270 --floor 384.7,270 \
+    --origin-x 0.05 --gate-x 0.06 --roi 0.0007,0.2579,0.106 --grain-diameter 0.004 --column-height 0.05 \
+    --out "$work/beads.toml" >/dev/null
+grep -q "^grain_diameter = 0.004" "$work/beads.toml"
+grep -q "^column_height = 0.05" "$work/beads.toml"
