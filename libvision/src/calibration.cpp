@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -130,10 +131,27 @@ Schema make_schema() {
            .default_value = std::int64_t{1},
            .min = -1.0,
            .max = 1.0});
+    s.add({.key = "tank.grain_diameter",
+           .kind = Kind::Real,
+           .unit = "m",
+           .doc =
+               "bead (grain) diameter; sizes the learned segmentation's features, closing and gap rules; 0: "
+               "not given (the brightness-ratio segmentation is used)",
+           .default_value = 0.0,
+           .min = 0.0,
+           .max = 0.1});
+    s.add({.key = "tank.column_height",
+           .kind = Kind::Real,
+           .unit = "m",
+           .doc = "height of the standing column in the first frame; grains are learned below it, background "
+                  "above it; 0: unknown (grains are learned in the lower half of the region analysed)",
+           .default_value = 0.0,
+           .min = 0.0});
     s.add({.key = "video.synthetic",
            .kind = Kind::Boolean,
-           .doc = "true for footage rendered by granval render (known truth, not laboratory footage); reports "
-                  "built from it say so in their heading",
+           .doc =
+               "true for footage rendered by granval render (known truth, not laboratory footage); reports "
+               "built from it say so in their heading",
            .default_value = false});
     s.add({.key = "video.fps",
            .kind = Kind::Real,
@@ -154,6 +172,21 @@ Schema make_schema() {
            .default_value = std::int64_t{8},
            .min = 2.0,
            .max = 64.0});
+    s.add({.key = "segmentation.method",
+           .kind = Kind::Choice,
+           .doc = "grain/background segmentation: \"ratio\" (brightness ratio to still frames), \"gmm\" or "
+                  "\"forest\" (learned from the first frame, needs tank.grain_diameter); \"auto\": gmm when "
+                  "tank.grain_diameter is given, ratio otherwise",
+           .default_value = std::string("auto"),
+           .choices = {"auto", "ratio", "gmm", "forest"}});
+    s.add({.key = "segmentation.closing_beads",
+           .kind = Kind::Real,
+           .unit = "beads",
+           .doc = "learned segmentation: diameter of the closing disc joining beads across the gaps between "
+                  "them, in bead diameters",
+           .default_value = 0.5,
+           .min = 0.0,
+           .max = 3.0});
     s.add({.key = "segmentation.smoothing_px",
            .kind = Kind::Real,
            .unit = "px",
@@ -192,6 +225,14 @@ Schema make_schema() {
            .default_value = 0.002,
            .min = 0.0,
            .min_exclusive = true});
+    s.add({.key = "front.max_gap_beads",
+           .kind = Kind::Real,
+           .unit = "beads",
+           .doc = "gaps in the profile (samples at or below front.min_height) shorter than this many bead "
+                  "diameters do not end the pile; used when tank.grain_diameter is given",
+           .default_value = 2.0,
+           .min = 0.0,
+           .max = 20.0});
     s.add({.key = "release.band",
            .kind = Kind::Real,
            .unit = "m",
@@ -216,8 +257,8 @@ Schema make_schema() {
     s.add({.key = "release.t0",
            .kind = Kind::Real,
            .unit = "s",
-           .doc = "release time in video time; negative: detected automatically",
-           .default_value = -1.0});
+           .doc = "release time in video time (negative: before the first frame); not given (nan): detected",
+           .default_value = std::numeric_limits<double>::quiet_NaN()});
     s.add({.key = "temporal.window",
            .kind = Kind::Integer,
            .unit = "frames",
@@ -326,6 +367,15 @@ cv::Matx33d scale_calibration(const std::vector<cv::Point2d>& ruler, double spac
                     " px apart; expected two distinct points on the floor line");
     const double s = span_m / span_px; // m per px
     const cv::Point2d u = along / floor_len;
+    const double tilt = std::atan2(std::abs(u.y), std::abs(u.x)) * 180.0 / CV_PI;
+    if (tilt > 45.0) {
+        std::ostringstream msg;
+        msg << where << ": the points of 'scale.floor' (" << floor[0] << ", " << floor[1]
+            << ") give a floor line " << tilt
+            << " degrees from the image horizontal: degenerate floor points; expected two points along the "
+               "floor line of a side view, the second further along tank +x";
+        throw Error(msg.str());
+    }
     const cv::Point2d n(u.y, -u.x); // image direction of tank +y (up)
     // tank = s * [u; n] (p - f0) + (origin_x, 0)
     cv::Matx33d h(s * u.x, s * u.y, 0, s * n.x, s * n.y, 0, 0, 0, 1);
@@ -465,6 +515,8 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
         throw Error(source_name + ": tank.gate_x = " + config::format_real(cal.gate_x) +
                     " m lies outside the region analysed [" + config::format_real(cal.x_min) + ", " +
                     config::format_real(cal.x_max) + "] m");
+    cal.grain_diameter = c.real("tank.grain_diameter");
+    cal.column_height = c.real("tank.column_height");
     cal.fps = c.real("video.fps");
     const std::vector<double>& m = c.list("masks.rects");
     if (m.size() % 4)
@@ -475,6 +527,15 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
                                static_cast<int>(m[i + 3]));
     ExtractionSettings& s = cal.settings;
     s.background_frames = static_cast<int>(c.integer("segmentation.background_frames"));
+    s.method = c.string("segmentation.method");
+    if (s.method == "auto") s.method = cal.grain_diameter > 0 ? "gmm" : "ratio";
+    if (s.method != "ratio" && !(cal.grain_diameter > 0))
+        throw Error(
+            source_name + ": segmentation.method = \"" + s.method +
+            "\" learns the grains at the bead scale, but tank.grain_diameter is missing or 0; expected "
+            "the bead diameter in m (e.g. 0.006)");
+    s.closing_beads = c.real("segmentation.closing_beads");
+    s.front_max_gap = cal.grain_diameter * c.real("front.max_gap_beads");
     s.smoothing_px = c.real("segmentation.smoothing_px");
     s.column_width_px = static_cast<int>(c.integer("segmentation.column_width_px"));
     s.min_gap_px = static_cast<int>(c.integer("segmentation.min_gap_px"));

@@ -2,6 +2,7 @@
 
 #include "granval/core/error.hpp"
 #include "granval/vision/background_model.hpp"
+#include "granval/vision/learned_segmentation.hpp"
 #include "granval/vision/overlay_writer.hpp"
 #include "granval/vision/rectifier.hpp"
 #include "granval/vision/surface_locator.hpp"
@@ -14,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <sstream>
 
 namespace granval::vision {
@@ -57,7 +59,8 @@ double changed_fraction(const cv::Mat& diff) {
 
 std::string settings_text(const ExtractionSettings& s) {
     std::ostringstream o;
-    o << "background_frames=" << s.background_frames << " smoothing_px=" << s.smoothing_px
+    o << "method=" << s.method << " closing_beads=" << s.closing_beads << " front_max_gap=" << s.front_max_gap
+      << " background_frames=" << s.background_frames << " smoothing_px=" << s.smoothing_px
       << " column_width_px=" << s.column_width_px << " min_gap_px=" << s.min_gap_px
       << " min_contrast=" << s.min_contrast << " front_min_height=" << s.front_min_height
       << " release_band=" << s.release_band << " release_sigma=" << s.release_sigma
@@ -95,32 +98,46 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
 
     // 1. Background frames.
     std::vector<cv::Mat> still;
-    std::vector<cv::Mat> still_bgr; // kept only for the overlay
+    std::vector<cv::Mat> still_bgr; // kept for the overlay and the learned segmentation
+    const bool learned = set.method != "ratio";
     cv::Mat frame, grey;
     std::int64_t last_index = -1;
     PrefetchingReader reader(src); // decoding overlaps the measurement
     while (static_cast<int>(still.size()) < set.background_frames && reader.next(frame, last_index)) {
         grid.rectify(frame, grey);
         still.push_back(grey.clone());
-        if (opt.overlay) still_bgr.push_back(frame.clone());
+        if (opt.overlay || learned) still_bgr.push_back(frame.clone());
         reader.recycle(std::move(frame));
     }
     if (static_cast<int>(still.size()) < set.background_frames)
         throw Error(where + ": the clip has only " + std::to_string(still.size()) +
                     " frames; expected more than segmentation.background_frames = " +
                     std::to_string(set.background_frames) + " still frames before the release");
-    const BackgroundModel background(still, grid, cal, where);
+    std::optional<BackgroundModel> background;
+    std::optional<LearnedSegmentation> segmentation;
+    cv::Mat colour;
+    if (learned) {
+        grid.rectify_colour(still_bgr.front(), colour);
+        segmentation.emplace(cal, grid, colour, where);
+    } else {
+        background.emplace(still, grid, cal, where);
+    }
     const SurfaceLocator locator(set, grid.mask());
 
     std::unique_ptr<OverlayWriter> overlay;
     if (opt.overlay) overlay = std::make_unique<OverlayWriter>(*opt.overlay, src.fps(), src.frame_size());
 
+    std::vector<double> runout; // per frame: distance of the front from the gate, m (NaN: no pile)
     TemporalFilter filter(set.temporal_window, grid.dy(), [&](ProfileFrame&& f) {
+        const double fx =
+            front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction, set.front_max_gap);
+        runout.push_back((fx - cal.gate_x) * cal.flow_direction);
         if (f.index % opt.every) return;
         kept_frames.push_back(f.index);
         out.h.insert(out.h.end(), f.h.begin(), f.h.end());
         out.confidence.insert(out.confidence.end(), f.confidence.begin(), f.confidence.end());
-        out.front.push_back(front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction));
+        out.front.push_back(
+            front_position(out.x, f.h.data(), set.front_min_height, cal.flow_direction, set.front_max_gap));
     });
 
     double live_threshold = std::numeric_limits<double>::infinity();
@@ -140,8 +157,14 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             res.change.push_back(changed_fraction(diff));
         }
         g(band).copyTo(previous);
-        background.foreground(g, fraction);
-        locator.locate(fraction, columns, samples);
+        if (segmentation) {
+            grid.rectify_colour(*bgr, colour);
+            segmentation->locate(colour, columns, samples);
+            res.escaped.push_back(segmentation->escaped());
+        } else {
+            background->foreground(g, fraction);
+            locator.locate(fraction, columns, samples);
+        }
         ProfileFrame pf;
         pf.index = index;
         pf.h.resize(columns.size());
@@ -153,7 +176,8 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             rows[c] = s.found ? (s.grains ? s.row : grid.rows() - 1.0) : nan;
         }
         if (overlay && bgr) {
-            const double fx = front_position(out.x, pf.h.data(), set.front_min_height, cal.flow_direction);
+            const double fx = front_position(out.x, pf.h.data(), set.front_min_height, cal.flow_direction,
+                                             set.front_max_gap);
             const bool marker = !live_released && res.change.back() > live_threshold;
             live_released = live_released || marker;
             std::ostringstream label;
@@ -165,7 +189,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         filter.push(std::move(pf));
     };
     for (std::size_t k = 0; k < still.size(); ++k)
-        process(static_cast<std::int64_t>(k), still[k], opt.overlay ? &still_bgr[k] : nullptr);
+        process(static_cast<std::int64_t>(k), still[k], still_bgr.empty() ? nullptr : &still_bgr[k]);
     {
         double mean = 0;
         for (double c : res.change)
@@ -189,10 +213,42 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                  " cannot be decoded; last good frame " + std::to_string(res.frames_read - 1) +
                  ", the profiles up to it are kept");
 
-    // 2. The release.
-    double t0 = opt.t0 >= 0 ? opt.t0 : set.t0;
+    // 2. The release: given, before the clip (the pile had already left the column), or detected.
+    double t0 = opt.detect_t0 ? std::numeric_limits<double>::quiet_NaN() : opt.t0.value_or(set.t0);
     std::string t0_method = "given (release.t0 / --t0)";
-    if (!(t0 >= 0)) {
+    const double moved = std::max(cal.grain_diameter, set.release_band);
+    // The ratio segmentation: a pile already past the gate in frame 0. (The learned one watches grains
+    // escaping under the plate instead, below: a bright plate can read as grains in the profile.)
+    const std::optional<ReleaseExtrapolation> e =
+        !std::isfinite(t0) && res.escaped.empty() && !runout.empty() && runout.front() > moved
+            ? extrapolate_release(runout, src.fps())
+            : std::nullopt;
+    if (!std::isfinite(t0) && res.escaped.empty() && !runout.empty() && runout.front() > moved && !e)
+        opt.warn(where + ": in frame 0 the front is already " + config::format_real(runout.front()) +
+                 " m past the gate but the early runout does not grow; the release is detected from the gate "
+                 "band instead; give --t0 SECONDS (negative: before the first frame) if it is known");
+    if (e) {
+        t0 = e->t0;
+        res.release_before_clip = true;
+        res.t0_uncertainty = e->uncertainty;
+        std::ostringstream m;
+        m << "before the clip: the front is " << runout.front() << " m past the gate in frame 0; t0 = " << t0
+          << " s +- " << e->uncertainty << " s extrapolated from the runout of frames 0.." << e->frames - 1;
+        t0_method = m.str();
+        opt.warn(where + ": the clip starts after the release; " + t0_method +
+                 "; give --t0 SECONDS if the release time is known");
+    }
+    if (!std::isfinite(t0) && !res.escaped.empty()) {
+        // Learned segmentation: the release is when grains leave the column under the lifting plate.
+        if (const auto r = release_from_escape(res.escaped, src.fps(), 0.1)) {
+            res.release = *r;
+            res.release_detected = true;
+            t0 = r->t0;
+            t0_method = "detected: grains leave the column past the gate, first frame " +
+                        std::to_string(r->first_changed);
+        }
+    }
+    if (!std::isfinite(t0)) {
         const auto r = detect_release(res.change, set.background_frames, src.fps(), set);
         if (!r) {
             std::size_t kmax = 0;
@@ -205,7 +261,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                 << "), below the threshold of the still frames plus "
                 << "release.min_change = " << set.release_min_change
                 << "; the clip may start after the release or show no collapse; give the release time with "
-                   "--t0 SECONDS or release.t0";
+                   "--t0 SECONDS (negative: before the first frame) or release.t0";
             throw Error(msg.str());
         }
         res.release = *r;
@@ -213,6 +269,23 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         t0 = r->t0;
         t0_method =
             "detected: change in the gate band, first changed frame " + std::to_string(r->first_changed);
+    }
+    // A pile that moved while its front never passed the gate flowed against tank.flow_direction.
+    if (out.nt() >= 2 && !runout.empty()) {
+        double farthest = -std::numeric_limits<double>::infinity(), change = 0;
+        for (double r : runout)
+            if (std::isfinite(r)) farthest = std::max(farthest, r);
+        int n = 0;
+        for (std::size_t i = 0; i < out.nx(); ++i) {
+            const double a = out.h[i], b = out.h[(out.nt() - 1) * out.nx() + i];
+            if (std::isfinite(a) && std::isfinite(b)) change += std::abs(b - a), ++n;
+        }
+        change = n ? change / n : 0.0;
+        if (farthest <= moved && change > 0.5 * moved)
+            opt.warn(where + ": the pile moved (mean height change " + config::format_real(change) +
+                     " m) but its front never passed the gate at x = " + config::format_real(cal.gate_x) +
+                     " m in tank.flow_direction = " + std::to_string(cal.flow_direction) +
+                     "; the grains may flow the other way: check tank.flow_direction");
     }
     out.t0 = t0;
     for (std::int64_t k : kept_frames)
@@ -228,13 +301,23 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     out.provenance["truncated"] =
         res.truncated ? "yes, last good frame " + std::to_string(res.frames_read - 1) : "no";
     out.provenance["calibration_file"] = cal.source;
-    if (cal.synthetic) out.provenance["synthetic"] = "rendered by granval render: known truth, not laboratory footage";
+    if (cal.synthetic)
+        out.provenance["synthetic"] = "rendered by granval render: known truth, not laboratory footage";
     out.provenance["calibration"] = cal.toml_text;
     out.provenance["calibration_method"] = cal.method;
     out.provenance["reprojection_rms_px"] = config::format_real(cal.reprojection_rms_px);
     out.provenance["thresholds"] = settings_text(set);
     out.provenance["t0_method"] = t0_method;
-    out.provenance["grain_ratio"] = config::format_real(background.grain_ratio());
+    if (res.release_before_clip) out.provenance["t0_uncertainty_s"] = config::format_real(res.t0_uncertainty);
+    out.provenance["segmentation"] = set.method;
+    if (background) out.provenance["grain_ratio"] = config::format_real(background->grain_ratio());
+    if (segmentation) {
+        const Separation& sep = segmentation->separation();
+        out.provenance["grain_diameter_m"] = config::format_real(cal.grain_diameter);
+        out.provenance["classifier_held_out_accuracy"] = config::format_real(sep.held_out_accuracy);
+        out.provenance["grain_background_contrast"] = "brightness " + config::format_real(sep.brightness) +
+                                                      ", texture " + config::format_real(sep.texture);
+    }
     out.provenance["pixel_size_m"] = config::format_real(grid.dy());
     out.provenance["extractor"] = std::string("granval ") + GRANVAL_VERSION + " libvision";
     res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
