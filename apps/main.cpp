@@ -1,11 +1,14 @@
 // granval: the command line. Thin over the libraries; every subcommand lives in cmd_<name>.cpp.
 #include "commands.hpp"
-
 #include "granval/core/error.hpp"
 
+#include <csignal>
 #include <iostream>
 
 int main(int argc, char** argv) {
+    // A file-size limit (ulimit -f) then fails the write with EFBIG, which is reported like a full disk,
+    // instead of killing the process without a word.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"granval: a two-fluid SPH model of granular column collapse, checked against laboratory footage"};
     app.set_version_flag("--version", std::string("granval ") + GRANVAL_VERSION);
     app.require_subcommand(1);

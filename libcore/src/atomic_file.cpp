@@ -2,12 +2,20 @@
 
 #include "granval/core/error.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <string>
 #include <system_error>
 
 namespace granval {
 
 namespace fs = std::filesystem;
+
+std::string system_cause(std::string_view fallback) {
+    const int err = errno;
+    return err != 0 ? std::string(std::strerror(err)) : std::string(fallback);
+}
 
 AtomicFile::AtomicFile(fs::path final_path) : final_(std::move(final_path)) {
     temp_ = final_;
@@ -31,11 +39,17 @@ void AtomicFile::commit() {
 void write_text_atomic(const fs::path& path, std::string_view text) {
     AtomicFile file(path);
     {
+        errno = 0;
         std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-        if (!out) throw Error("cannot write '" + path.string() + "': the folder is missing or not writable");
+        if (!out)
+            throw Error("cannot write '" + path.string() +
+                        "': " + system_cause("the folder is missing or not writable"));
         out.write(text.data(), static_cast<std::streamsize>(text.size()));
         out.flush();
-        if (!out) throw Error("cannot write '" + path.string() + "': write failed (disk full?)");
+        out.close();
+        if (!out)
+            throw Error("cannot write '" + path.string() + "': " + system_cause("write failed") +
+                        " (the file was not written)");
     }
     file.commit();
 }

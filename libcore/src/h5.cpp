@@ -1,16 +1,23 @@
 #include "granval/core/h5.hpp"
 
+#include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <type_traits>
 
 namespace granval::h5 {
 namespace {
 
-// HDF5 prints a stack trace to stderr on every failed call unless told not to; we report our own errors.
+// HDF5 prints a stack trace to stderr on every failed call unless told not to; granval reports its own
+// errors. And no clean-up at exit: a file whose close failed (a full disk) stays half-open inside the
+// library, and closing it again at exit crashes; every file granval writes is closed explicitly before.
 struct SilenceHdf5 {
-    SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+    SilenceHdf5() {
+        H5dont_atexit();
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
 };
 const SilenceHdf5 silence_once;
 
@@ -22,6 +29,11 @@ hid_t native_type() {
     else if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
     else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
     else static_assert(sizeof(T) == 0, "unsupported HDF5 element type");
+}
+
+// The system's reason for the last failed write, for messages: HDF5 leaves errno from the failed call.
+std::string last_cause() {
+    return system_cause("write failed");
 }
 
 [[noreturn]] void fail(hid_t loc, const std::string& what) {
@@ -50,17 +62,42 @@ std::string file_name(hid_t loc) {
     return s;
 }
 
+namespace {
+// File access: closing the file closes whatever is still open in it, so H5Fclose's result is the file's.
+Handle strong_close_access() {
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    if (fapl.id() < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG) < 0)
+        throw Error("HDF5: cannot set up file access properties");
+    return fapl;
+}
+} // namespace
+
 Handle create_file(const std::filesystem::path& path) {
-    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (id < 0) throw Error("cannot create HDF5 file '" + path.string() + "'");
+    const Handle fapl = strong_close_access();
+    errno = 0;
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    if (id < 0) throw Error("cannot create HDF5 file '" + path.string() + "': " + last_cause());
     return {id, H5Fclose};
 }
 
 Handle open_file(const std::filesystem::path& path, bool writable) {
     if (!std::filesystem::exists(path)) throw Error("file not found: '" + path.string() + "'");
-    const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT);
+    const Handle fapl = strong_close_access();
+    const hid_t id = H5Fopen(path.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
     if (id < 0) throw Error("'" + path.string() + "' is not a readable HDF5 file");
     return {id, H5Fclose};
+}
+
+void close_file(Handle& file, const std::filesystem::path& path) {
+    if (file.id() < 0) return;
+    errno = 0;
+    const bool flushed = H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0;
+    const std::string cause = flushed ? std::string() : last_cause();
+    errno = 0;
+    const bool closed = file.close();
+    if (!flushed || !closed)
+        throw Error("cannot write HDF5 file '" + path.string() + "': " + (flushed ? last_cause() : cause) +
+                    " (the file is incomplete and was not kept)");
 }
 
 Handle create_group(hid_t loc, const std::string& name) {
@@ -104,8 +141,9 @@ void write_dataset(hid_t loc, const std::string& name, const T* data, const std:
     Handle set(H5Dcreate2(loc, name.c_str(), native_type<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose);
     if (set.id() < 0) fail(loc, "cannot create dataset '" + name + "'");
+    errno = 0;
     if (H5Dwrite(set, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
-        fail(loc, "cannot write dataset '" + name + "'");
+        fail(loc, "cannot write dataset '" + name + "': " + last_cause());
 }
 
 template <class T>

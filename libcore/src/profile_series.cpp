@@ -3,6 +3,7 @@
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
+#include "granval/core/schema.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -29,8 +30,31 @@ void ProfileSeries::validate(const std::string& where) const {
         bad("'front' has " + std::to_string(front.size()) + " values, expected nt = " + std::to_string(t.size()));
     if (!confidence.empty() && confidence.size() != h.size())
         bad("'confidence' has " + std::to_string(confidence.size()) + " values, expected nt * nx");
-    for (double v : h)
-        if (v < 0.0) bad("'h' holds a negative height (" + std::to_string(v) + " m); heights are >= 0 or NaN");
+    // Heights: NaN (unknown) or finite in [0, kMaxHeight]; confidence: NaN or in [0, 1]. The frame and the
+    // position name the sample.
+    auto sample = [&](std::size_t i) {
+        const std::size_t it = i / x.size(), ix = i % x.size();
+        return "frame " + std::to_string(it) +
+               (it < t.size() ? " (t = " + config::format_real(t[it]) + " s)" : "") +
+               ", x = " + config::format_real(x[ix]) + " m";
+    };
+    for (std::size_t i = 0; i < h.size(); ++i) {
+        const double v = h[i];
+        if (std::isnan(v)) continue;
+        if (!(v >= 0.0 && v <= kMaxHeight))
+            bad("'h' at " + sample(i) + " is " + config::format_real(v) +
+                " m; heights are NaN (unknown) or in [0, " + config::format_real(kMaxHeight) + "] m");
+    }
+    for (std::size_t i = 0; i < confidence.size(); ++i) {
+        const double v = confidence[i];
+        if (!std::isnan(v) && !(v >= 0.0 && v <= 1.0))
+            bad("'confidence' at " + sample(i) + " is " + config::format_real(v) +
+                "; expected NaN or a value in [0, 1]");
+    }
+    for (std::size_t it = 0; it < front.size(); ++it)
+        if (std::isinf(front[it]))
+            bad("'front' at frame " + std::to_string(it) + " is " + config::format_real(front[it]) +
+                "; expected a position in m or NaN");
     if (source != "experiment" && source != "simulation")
         bad("attribute 'source' is '" + source + "', expected 'experiment' or 'simulation'");
     if (flow_direction != 1 && flow_direction != -1)
@@ -60,6 +84,8 @@ void write_profile_series(const std::filesystem::path& path, const ProfileSeries
         h5::write_attribute(g, "column_height", s.column_height);
         h5::write_attribute(g, "column_length", s.column_length);
         for (const auto& [key, value] : s.provenance) h5::write_attribute(g, "provenance." + key, value);
+        g.reset();
+        h5::close_file(file, path);
     }
     out.commit();
 }

@@ -80,6 +80,9 @@ void check_range(const KeySpec& spec, double v, const std::string& where) {
     if (std::isnan(v) && spec.default_value && std::holds_alternative<double>(*spec.default_value) &&
         std::isnan(std::get<double>(*spec.default_value)))
         return;
+    if (std::isinf(v))
+        throw Error(where + ": key '" + spec.key + "' = " + format_real(v) +
+                    " is not a finite number; accepted: " + Schema::describe_range(spec));
     const bool below = spec.min && (spec.min_exclusive ? !(v > *spec.min) : !(v >= *spec.min));
     const bool above = spec.max && (spec.max_exclusive ? !(v < *spec.max) : !(v <= *spec.max));
     if (below || above || std::isnan(v))

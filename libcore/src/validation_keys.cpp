@@ -47,6 +47,16 @@ void add_validation_keys(Schema& schema, bool tolerances_required) {
     schema.add({.key = "validation.profile_times", .kind = Kind::RealList, .unit = "s",
                 .doc = "times since release of the report's profile overlays; empty: six spread over the overlap",
                 .default_value = std::vector<double>{}, .min = 0.0});
+    schema.add(
+        {.key = "validation.min_coverage",
+         .kind = Kind::Real,
+         .unit = "-",
+         .doc =
+             "smallest fraction of a judged score's samples finite in both series (each score's coverage); "
+             "below it the verdict is \"insufficient data\"",
+         .default_value = 0.8,
+         .min = 0.0,
+         .max = 1.0});
     schema.add({.key = "validation.u_input", .kind = Kind::Real, .unit = "-",
                 .doc = "relative standard uncertainty of the simulated quantities due to the model inputs (V&V 20 u_input)",
                 .default_value = 0.0, .min = 0.0});

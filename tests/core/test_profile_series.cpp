@@ -1,11 +1,14 @@
+#include "file_size_limit.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
 #include "granval/core/profile_series.hpp"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <filesystem>
+#include <gtest/gtest.h>
+#include <limits>
+#include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using granval::ProfileSeries;
@@ -128,4 +131,67 @@ TEST(ProfileSeries, MissingFileOrGroupIsAClearError) {
         EXPECT_NE(std::string(e.what()).find("/profiles"), std::string::npos);
     }
     fs::remove(path);
+}
+
+TEST(ProfileSeries, AFailedWriteLeavesNothingUnderTheFinalName) {
+    // Under a file-size limit (a full disk behaves alike) the HDF5 writes or the close fail: the error names
+    // the file and the cause, no file appears under the final name, and the process exits cleanly after.
+    const fs::path path = temp_file("limit_" + std::to_string(getpid()) + ".h5");
+    ProfileSeries s = sample_series();
+    s.x.clear();
+    for (int i = 0; i < 2000; ++i)
+        s.x.push_back(0.001 * i);
+    s.t.clear();
+    for (int i = 0; i < 100; ++i)
+        s.t.push_back(0.01 * i);
+    s.h.assign(s.x.size() * s.t.size(), 0.05);
+    s.front.assign(s.t.size(), 0.1);
+    std::string message;
+    {
+        const granval::test::FileSizeLimit limit(64 * 1024);
+        try {
+            granval::write_profile_series(path, s);
+        } catch (const granval::Error& e) {
+            message = e.what();
+        }
+    }
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(path));
+    EXPECT_FALSE(fs::exists(fs::path(path.string() + ".partial")));
+    granval::write_profile_series(path, s); // without the limit it writes
+    EXPECT_EQ(granval::read_profile_series(path).nt(), s.t.size());
+    fs::remove(path);
+}
+
+TEST(ProfileSeries, RefusesNonFiniteAndAbsurdHeightsAndConfidenceByFrame) {
+    auto error_of = [](const ProfileSeries& s) {
+        try {
+            s.validate("series 'x.h5'");
+        } catch (const granval::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    ProfileSeries s = sample_series();
+    s.h[5] = std::numeric_limits<double>::infinity();
+    std::string m = error_of(s);
+    EXPECT_NE(m.find("x.h5"), std::string::npos) << m;
+    EXPECT_NE(m.find("frame 1"), std::string::npos) << m;
+    EXPECT_NE(m.find("inf"), std::string::npos) << m;
+    s = sample_series();
+    s.h[2] = 1e300;
+    m = error_of(s);
+    EXPECT_NE(m.find("frame 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("1e+300"), std::string::npos) << m;
+    s = sample_series();
+    s.confidence.assign(s.h.size(), 0.5);
+    EXPECT_EQ(error_of(s), "");
+    s.confidence[6] = 5.0;
+    m = error_of(s);
+    EXPECT_NE(m.find("'confidence'"), std::string::npos) << m;
+    EXPECT_NE(m.find("frame 1"), std::string::npos) << m;
+    s = sample_series();
+    s.front[0] = -std::numeric_limits<double>::infinity();
+    EXPECT_NE(error_of(s).find("'front'"), std::string::npos);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Output that never looks complete before it is: write to "<name>.partial", rename on commit.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace granval {
@@ -24,7 +25,11 @@ private:
     bool committed_ = false;
 };
 
-/// Writes text to path atomically; throws granval::Error naming the path on failure.
+/// The system's reason (strerror of errno) for the last failed call, or `fallback` when errno is 0.
+std::string system_cause(std::string_view fallback);
+
+/// Writes text to path atomically (written, closed and checked before the rename); throws granval::Error
+/// naming the path on failure.
 void write_text_atomic(const std::filesystem::path& path, std::string_view text);
 
 /// Creates dir (and parents) and checks that a file can be created in it; throws naming the folder.

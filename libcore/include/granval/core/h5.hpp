@@ -29,9 +29,16 @@ public:
         return *this;
     }
     ~Handle() { reset(); }
+    /// Closes without looking at the result (destructors, error paths).
     void reset() {
         if (id_ >= 0 && closer_) closer_(id_);
         id_ = H5I_INVALID_HID;
+    }
+    /// Closes and reports whether the close succeeded (for a file: whether its last data reached the disk).
+    [[nodiscard]] bool close() {
+        const bool ok = id_ < 0 || !closer_ || closer_(id_) >= 0;
+        id_ = H5I_INVALID_HID;
+        return ok;
     }
     [[nodiscard]] hid_t id() const { return id_; }
     operator hid_t() const { return id_; } // NOLINT: handles pass where the C API wants hid_t
@@ -44,8 +51,13 @@ private:
 /// Name of the file an object lives in (for messages).
 std::string file_name(hid_t loc);
 
+/// Creates (truncates) a file. Closing it closes every object still open in it (H5F_CLOSE_STRONG), so
+/// close_file() reports the real outcome of the last writes.
 Handle create_file(const std::filesystem::path& path);
 Handle open_file(const std::filesystem::path& path, bool writable = false);
+/// Flushes and closes a file that was written; throws granval::Error naming `path` and the cause (a full
+/// disk, a file-size limit) when either fails. Every writer calls it before renaming the file into place.
+void close_file(Handle& file, const std::filesystem::path& path);
 Handle create_group(hid_t loc, const std::string& name);
 Handle open_group(hid_t loc, const std::string& name);
 bool exists(hid_t loc, const std::string& name);

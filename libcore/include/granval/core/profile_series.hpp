@@ -11,6 +11,8 @@
 namespace granval {
 
 inline constexpr std::int64_t kProfileSchemaVersion = 1;
+/// Largest height a profile may hold (m): anything above is a unit or extraction error, not a deposit.
+inline constexpr double kMaxHeight = 1000.0;
 
 struct ProfileSeries {
     std::vector<double> x;     ///< m, positions along the tank floor, strictly increasing
