@@ -2,9 +2,13 @@
 
 #include "granval/core/error.hpp"
 #include "granval/core/validation_keys.hpp"
+#include "granval/sph/base/time_step.hpp"
 #include "granval/sph/models/flow_angles.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 
 namespace granval::sph {
 
@@ -17,11 +21,20 @@ const config::Schema& case_schema() {
                .default_value = std::string("unnamed")});
         s.add({.key = "case.description", .kind = Kind::String, .doc = "free text: what the case reproduces and its source",
                .default_value = std::string("")});
-        s.add({.key = "tank.length", .kind = Kind::Real, .unit = "m",
-               .doc = "inner length of the tank; left wall at x = 0, right wall at x = length", .min = 0.0,
+        s.add({.key = "tank.length",
+               .kind = Kind::Real,
+               .unit = "m",
+               .doc = "inner length of the tank; left wall at x = 0, right wall at x = length",
+               .min = 0.0,
+               .max = 100.0,
                .min_exclusive = true});
-        s.add({.key = "tank.height", .kind = Kind::Real, .unit = "m", .doc = "height of the side walls above the floor (y = 0)",
-               .min = 0.0, .min_exclusive = true});
+        s.add({.key = "tank.height",
+               .kind = Kind::Real,
+               .unit = "m",
+               .doc = "height of the side walls above the floor (y = 0)",
+               .min = 0.0,
+               .max = 100.0,
+               .min_exclusive = true});
         s.add(
             {.key = "tank.width",
              .kind = Kind::Real,
@@ -45,16 +58,35 @@ const config::Schema& case_schema() {
                .default_value = 0.0, .min = 0.0});
         s.add({.key = "soil.column_x0", .kind = Kind::Real, .unit = "m",
                .doc = "x of the column's left edge (0: against the left wall)", .default_value = 0.0, .min = 0.0});
-        s.add({.key = "soil.density", .kind = Kind::Real, .unit = "kg/m^3",
-               .doc = "grain (intrinsic) density rho~_s; the bulk density is rho~_s phi_s", .default_value = 2500.0,
-               .min = 0.0, .min_exclusive = true});
+        s.add({.key = "soil.density",
+               .kind = Kind::Real,
+               .unit = "kg/m^3",
+               .doc = "grain (intrinsic) density rho~_s; the bulk density is rho~_s phi_s",
+               .default_value = 2500.0,
+               .min = 100.0,
+               .max = 25000.0});
         s.add({.key = "soil.initial_solid_fraction", .kind = Kind::Real, .unit = "-",
                .doc = "solid fraction phi_s of the initial packing", .default_value = 0.6, .min = 0.0, .max = 1.0,
                .min_exclusive = true, .max_exclusive = true});
-        s.add({.key = "soil.youngs_modulus", .kind = Kind::Real, .unit = "Pa", .doc = "Young's modulus E (Table I: 150 MPa)",
-               .default_value = 150e6, .min = 0.0, .min_exclusive = true});
-        s.add({.key = "soil.poisson_ratio", .kind = Kind::Real, .unit = "-", .doc = "Poisson ratio nu, in (0, 0.5)",
-               .default_value = 0.3, .min = 0.0, .max = 0.5, .min_exclusive = true, .max_exclusive = true});
+        s.add({.key = "soil.youngs_modulus",
+               .kind = Kind::Real,
+               .unit = "Pa",
+               .doc = "Young's modulus E (Table I: 150 MPa); "
+                      "above 1e12 Pa (stiffer than diamond) the time step would vanish",
+               .default_value = 150e6,
+               .min = 0.0,
+               .max = 1e12,
+               .min_exclusive = true});
+        s.add({.key = "soil.poisson_ratio",
+               .kind = Kind::Real,
+               .unit = "-",
+               .doc =
+                   "Poisson ratio nu, in (0, 0.49]: towards 0.5 the bulk modulus E / (3 (1 - 2 nu)) and with "
+                   "it the P-wave speed grow without bound, and the time step vanishes",
+               .default_value = 0.3,
+               .min = 0.0,
+               .max = 0.49,
+               .min_exclusive = true});
         s.add({.key = "soil.friction_angle", .kind = Kind::Real, .unit = "deg",
                .doc = "internal friction angle theta, in (0, 90) (Table I: 25)", .default_value = 25.0, .min = 0.0,
                .max = 90.0, .min_exclusive = true, .max_exclusive = true});
@@ -137,8 +169,13 @@ const config::Schema& case_schema() {
                       "(docs/models.md)",
                .default_value = std::string("walls"),
                .choices = {"walls", "free_slip", "no_slip"}});
-        s.add({.key = "fluid.density", .kind = Kind::Real, .unit = "kg/m^3", .doc = "reference (intrinsic) density of the liquid",
-               .default_value = 1000.0, .min = 0.0, .min_exclusive = true});
+        s.add({.key = "fluid.density",
+               .kind = Kind::Real,
+               .unit = "kg/m^3",
+               .doc = "reference (intrinsic) density of the liquid",
+               .default_value = 1000.0,
+               .min = 100.0,
+               .max = 25000.0});
         s.add({.key = "fluid.dynamic_viscosity", .kind = Kind::Real, .unit = "Pa s",
                .doc = "dynamic viscosity mu (water 1e-3, glycerine solution of the paper 1.2e-2)", .default_value = 1e-3,
                .min = 0.0});
@@ -148,9 +185,10 @@ const config::Schema& case_schema() {
                .doc = "numerical sound speed c0 of the Tait equation; 0 = automatic: 10 sqrt(2 g H_water), "
                       "and for a submerged column at least 100 sqrt(g' H0), g' = g (rho~_s/rho~_l - 1) "
                       "phi_s/phi_l, whatever E: the pore pressure diffuses 1e4 times faster than the grains "
-                      "settle (docs/models.md)",
+                      "settle (docs/models.md); at most 1e4 m/s",
                .default_value = 0.0,
-               .min = 0.0});
+               .min = 0.0,
+               .max = 1e4});
         s.add({.key = "fluid.hydraulic_conductivity", .kind = Kind::Real, .unit = "m/s",
                .doc = "hydraulic conductivity k of the submerged column in the Darcy drag C_d = phi_l^2 rho~_l g / k "
                       "(Eqs. 13-14; Table I: 5e-4 water, 5e-5 glycerine solution); 0 = Kozeny-Carman (Eq. 15) from "
@@ -223,8 +261,12 @@ const config::Schema& case_schema() {
                .min = 0.0, .min_exclusive = true});
         s.add({.key = "output.particles", .kind = Kind::Boolean, .doc = "write particles.h5 + particles.xdmf snapshots",
                .default_value = true});
-        s.add({.key = "output.profile_dx", .kind = Kind::Real, .unit = "m",
-               .doc = "spacing of the x grid of profiles.h5; 0 = sph.dx", .default_value = 0.0, .min = 0.0});
+        s.add({.key = "output.profile_dx",
+               .kind = Kind::Real,
+               .unit = "m",
+               .doc = "spacing of the x grid of profiles.h5, at least sph.dx / 10; 0 = sph.dx",
+               .default_value = 0.0,
+               .min = 0.0});
         s.add({.key = "output.front_thickness", .kind = Kind::Real, .unit = "m",
                .doc = "granular runs: also write to run.json the runout where the final deposit thins to this "
                       "thickness (runout_at_thickness: the same physical edge at every resolution, docs/formats.md); "
@@ -399,12 +441,19 @@ CaseSpec resolve_case(const config::Config& c) {
         fail("sph.dx = " + config::format_real(s.dx) + " m gives about " + std::to_string(static_cast<long long>(count + wall_count)) +
              " particles, above the limit of 5e7; use a larger dx");
     s.estimated_particles = static_cast<std::size_t>(count);
+    s.estimated_wall_particles = static_cast<std::size_t>(wall_count);
 
     s.end_time = c.real("time.end");
     s.relaxation = c.real("time.relaxation");
     s.output_interval = c.real("output.interval");
     s.write_particles = c.boolean("output.particles");
     s.profile_dx = c.real("output.profile_dx") > 0 ? c.real("output.profile_dx") : s.dx;
+    if (s.profile_dx < 0.1 * s.dx || s.profile_dx > s.tank_length)
+        fail("output.profile_dx = " + config::format_real(s.profile_dx) +
+             " m is out of range; accepted: [sph.dx / 10, "
+             "tank.length] = [" +
+             config::format_real(0.1 * s.dx) + ", " + config::format_real(s.tank_length) +
+             "] m (finer bins than a tenth of a particle only add empty ones)");
     s.front_thickness = c.real("output.front_thickness");
     s.checkpoint_interval = c.real("output.checkpoint_interval");
     s.probes = c.list("output.probes");
@@ -420,6 +469,86 @@ double floor_friction_coefficient(const SoilSpec& s) {
     if (!s.floor_friction) return 0.0;
     if (s.basal_friction > 0.0) return std::tan(radians(s.basal_friction));
     return s.wall_condition == "free_slip" ? 0.0 : std::tan(radians(s.friction_angle));
+}
+
+RunEstimate estimate_run(const CaseSpec& s) {
+    RunEstimate e;
+    const double h = s.smoothing_ratio * s.dx;
+    const double n_soil = s.soil.present ? std::floor(s.soil.column_length / s.dx + 1e-9) *
+                                               std::floor(s.soil.column_height / s.dx + 1e-9)
+                                         : 0.0;
+    const double n_water = static_cast<double>(s.estimated_particles) - n_soil;
+    e.particles = static_cast<double>(s.estimated_particles + s.estimated_wall_particles);
+    const double inf = std::numeric_limits<double>::infinity();
+    // The stability limits at rest (time_step.hpp): the acoustic CFL of the water, with its density
+    // diffusion, and the elastic one of the soil with the P-wave speed sqrt((K + 4G/3) / (rho~_s phi_s)).
+    e.water_dt = n_water > 0 ? std::min(s.cfl * h / s.sound_speed,
+                                        density_diffusion_limit(h, s.sound_speed, s.density_diffusion))
+                             : inf;
+    if (s.soil.present) {
+        const double E = s.soil.youngs_modulus, nu = s.soil.poisson_ratio;
+        const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
+        e.soil_dt = s.cfl * h / std::sqrt((K + 4.0 / 3.0 * G) / (s.soil.density * s.soil.solid_fraction));
+    } else {
+        e.soil_dt = inf;
+    }
+    const double span = s.end_time + s.relaxation;
+    e.steps = span / std::min(e.water_dt, e.soil_dt);
+    e.particle_steps =
+        (n_soil > 0 ? n_soil * span / e.soil_dt : 0.0) + (n_water > 0 ? n_water * span / e.water_dt : 0.0);
+    // t = 0, every interval, and the end time when it is not a multiple of the interval
+    const double whole = std::floor(s.end_time / s.output_interval + 1e-9);
+    e.outputs = whole + 1.0 + (s.end_time > whole * s.output_interval * (1.0 + 1e-9) ? 1.0 : 0.0);
+    e.profile_bins = std::ceil(s.tank_length / s.profile_dx);
+    // particles.h5: position, velocity and up to a dozen scalar fields per particle, in doubles
+    constexpr double kSnapshotBytesPerParticle = 20 * 8;
+    constexpr double kStateBytesPerParticle = 2000; // fields, neighbour lists and checkpoint copies
+    const double profile_bytes = e.outputs * e.profile_bins * 8.0;
+    e.output_bytes =
+        (s.write_particles ? e.outputs * e.particles * kSnapshotBytesPerParticle : 0.0) + profile_bytes;
+    e.memory_bytes = e.particles * kStateBytesPerParticle + 3.0 * profile_bytes; // series, checkpoint, file
+    return e;
+}
+
+std::string describe_estimate(const RunEstimate& e) {
+    std::ostringstream o;
+    o << std::setprecision(2) << e.steps << " steps, " << e.outputs << " outputs, " << e.output_bytes / 1e6
+      << " MB of output files, " << e.memory_bytes / 1e9 << " GB of memory";
+    return o.str();
+}
+
+void check_run_limits(const RunEstimate& e, const CaseSpec& s, const std::string& source) {
+    auto num = [](double v) {
+        std::ostringstream o;
+        o << std::setprecision(2) << v;
+        return o.str();
+    };
+    auto refuse = [&](const std::string& what, double value, double limit, const std::string& keys) {
+        throw Error(source + ": the run would take about " + num(value) + " " + what +
+                    ", above the limit of " + num(limit) + "; change " + keys +
+                    ", or run with --force to start it anyway");
+    };
+    const std::string stiffness =
+        s.soil.present ? "soil.youngs_modulus, soil.poisson_ratio, soil.density" : "fluid.sound_speed";
+    if (!(e.particle_steps <= kMaxParticleSteps))
+        refuse("particle-steps (" + num(e.steps) + " steps of " + num(std::min(e.water_dt, e.soil_dt)) +
+                   " s)",
+               e.particle_steps, kMaxParticleSteps,
+               "time.end = " + config::format_real(s.end_time) + " s, sph.dx or " + stiffness);
+    if (!(e.outputs <= kMaxOutputs))
+        refuse("outputs", e.outputs, kMaxOutputs,
+               "output.interval = " + config::format_real(s.output_interval) + " s");
+    if (!(e.profile_bins <= kMaxProfileBins))
+        refuse("profile bins per output", e.profile_bins, kMaxProfileBins,
+               "output.profile_dx = " + config::format_real(s.profile_dx) + " m");
+    if (!(e.output_bytes <= kMaxOutputBytes))
+        refuse("bytes of output files", e.output_bytes, kMaxOutputBytes,
+               "output.interval = " + config::format_real(s.output_interval) +
+                   " s, output.particles or "
+                   "output.profile_dx");
+    if (!(e.memory_bytes <= kMaxMemoryBytes))
+        refuse("bytes of memory", e.memory_bytes, kMaxMemoryBytes,
+               "sph.dx, output.profile_dx or output.interval");
 }
 
 } // namespace granval::sph

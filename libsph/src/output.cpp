@@ -4,8 +4,10 @@
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <sstream>
+#include <system_error>
 
 namespace granval::sph {
 
@@ -72,6 +74,16 @@ SnapshotWriter::~SnapshotWriter() {
 }
 
 void SnapshotWriter::write(double time, const std::vector<SnapshotSet>& sets) {
+    if (failed_) throw Error("'" + (dir_ / "particles.h5.partial").string() + "': an earlier write failed");
+    try {
+        write_snapshot(time, sets);
+    } catch (const Error&) {
+        failed_ = true; // the file may hold half a snapshot: it is never renamed into place
+        throw;
+    }
+}
+
+void SnapshotWriter::write_snapshot(double time, const std::vector<SnapshotSet>& sets) {
     h5::Handle snaps = h5::open_group(file_, "snapshots");
     h5::Handle g = h5::create_group(snaps, group_name(times_.size()));
     h5::write_attribute(g, "time", time);
@@ -83,9 +95,14 @@ void SnapshotWriter::write(double time, const std::vector<SnapshotSet>& sets) {
         for (const auto& [n, v] : s.scalars) l.scalars.push_back(n);
         layout.push_back(std::move(l));
     }
+    g.reset();
+    snaps.reset();
+    errno = 0;
+    if (H5Fflush(file_, H5F_SCOPE_GLOBAL) < 0)
+        throw Error("cannot write '" + (dir_ / "particles.h5.partial").string() + "': " +
+                    system_cause("write failed") + " (snapshot at t = " + config::format_real(time) + " s)");
     layout_.push_back(std::move(layout));
     times_.push_back(time);
-    H5Fflush(file_, H5F_SCOPE_GLOBAL);
 }
 
 std::string SnapshotWriter::xdmf() const {
@@ -125,9 +142,17 @@ std::string SnapshotWriter::xdmf() const {
 void SnapshotWriter::finish() {
     if (finished_) return;
     finished_ = true;
-    file_.reset();
     const fs::path partial = dir_ / "particles.h5.partial";
-    if (fs::exists(partial)) fs::rename(partial, dir_ / "particles.h5");
+    if (failed_) {
+        // The failed write was reported when it happened; the half-written file stays under its temporary
+        // name, and neither particles.h5 nor particles.xdmf is written.
+        file_.reset();
+        return;
+    }
+    h5::close_file(file_, partial);
+    std::error_code ec;
+    fs::rename(partial, dir_ / "particles.h5", ec);
+    if (ec) throw Error("cannot rename '" + partial.string() + "' to particles.h5: " + ec.message());
     write_text_atomic(dir_ / "particles.xdmf", xdmf());
 }
 

@@ -42,6 +42,10 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
         throw Error("--resume: no checkpoint in '" + opt.out_dir.string() +
                     "' (checkpoint.h5 is written on interruption "
                     "and every output.checkpoint_interval seconds)");
+    // A refused resume leaves the folder as it was, case.resolved.toml included.
+    if (opt.resume) check_resume_case(opt.out_dir / "checkpoint.h5", cfg);
+    const RunEstimate estimate = estimate_run(spec);
+    if (!opt.force) check_run_limits(estimate, spec, cfg.source());
     if (!opt.resume) {
         for (const char* stale : {"run.json", "profiles.h5", "diagnostics.csv", "probes.csv", "particles.h5",
                                   "particles.xdmf", "checkpoint.h5"})
@@ -58,7 +62,8 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
                   << (spec.soil.present && !spec.submerged()
                           ? std::string()
                           : "c0 = " + config::format_real(spec.sound_speed) + " m/s, ")
-                  << omp_get_max_threads() << " threads, " << spec.precision << "\n";
+                  << omp_get_max_threads() << " threads, " << spec.precision << "; estimated "
+                  << describe_estimate(estimate) << "\n";
     if (spec.precision == "float") return run_with_precision<float>(cfg, spec, opt);
     return run_with_precision<double>(cfg, spec, opt);
 }

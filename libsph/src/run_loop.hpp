@@ -176,10 +176,54 @@ inline double particle_steps_rate(long steps, std::size_t particles, double sess
                             : 0.0;
 }
 
-/// The time loop both runners share: outputs at fixed simulated-time intervals, checkpoints on Ctrl-C and
-/// every output.checkpoint_interval of wall time, the non-finite check every 20 steps, and a failure that
-/// keeps what was written. `owner` provides output(wall), write_checkpoint_now(outputs, next_output, wall),
-/// finish(status, message, wall, steps_at_start, wall_before) and particles().
+/// Ctrl-C or SIGTERM: a checkpoint, the outputs so far, and a message that says which of them were written.
+/// Throws Interrupted when the checkpoint was written, granval::Error when it was not.
+template <class Owner, class Solver, class WallNow>
+[[noreturn]] void interrupt(Owner& owner, const Solver& solver, int sig, const fs::path& checkpoint,
+                            double checkpoint_time, std::size_t outputs_done, double next_output,
+                            const WallNow& wall_now, long steps_at_start, double wall_before) {
+    const std::string where = "interrupted by signal " + std::to_string(sig) + " at step " +
+                              std::to_string(solver.steps()) + ", t = " + config::format_real(solver.time()) +
+                              " s";
+    std::string checkpoint_error;
+    try {
+        owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+    } catch (const Error& e) {
+        checkpoint_error = e.what();
+    }
+    std::string outputs_error;
+    try {
+        owner.finish(
+            "interrupted",
+            "signal " + std::to_string(sig) +
+                (checkpoint_error.empty() ? std::string() : "; checkpoint not written: " + checkpoint_error),
+            wall_now(), steps_at_start, wall_before);
+    } catch (const Error& e) {
+        outputs_error = std::string("; the outputs could not all be written: ") + e.what();
+    }
+    if (checkpoint_error.empty())
+        throw Interrupted(where + "; checkpoint written, continue with --resume" + outputs_error);
+    throw Error(where + "; the checkpoint could not be written: " + checkpoint_error +
+                (std::isfinite(checkpoint_time) && fs::exists(checkpoint)
+                     ? "; the previous checkpoint (t = " + config::format_real(checkpoint_time) +
+                           " s) is kept, --resume continues from it"
+                     : std::string("; no checkpoint exists, the run cannot be resumed")) +
+                outputs_error);
+}
+
+/// The smallest step, as a fraction of the session's first step, before a run is stopped: a step that
+/// shrinks a thousandfold means a particle pair or a stress went unstable, and the run would crawl for hours.
+inline constexpr double kMinStepRatio = 1e-3;
+
+/// Wall time before the first periodic checkpoint: early, so a crash in the first minutes loses little;
+/// then every output.checkpoint_interval.
+inline constexpr double kFirstCheckpointWall = 60.0;
+
+/// The time loop both runners share: outputs at fixed simulated-time intervals and one at the end time,
+/// checkpoints on Ctrl-C and every output.checkpoint_interval of wall time (the first after a minute), the
+/// non-finite and time-step checks, and a failure that keeps what was written. `owner` provides
+/// output(wall), write_checkpoint_now(outputs, next_output, wall), finish(status, message, wall,
+/// steps_at_start, wall_before) and particles().
 template <class Owner, class Solver>
 RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const RunOptions& opt,
                      const RunClock& clock) {
@@ -192,56 +236,87 @@ RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const R
     auto wall_now = [&] {
         return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     };
+    const fs::path checkpoint = opt.out_dir / "checkpoint.h5";
     double last_checkpoint = wall_now();
+    double checkpoint_wait = std::min(kFirstCheckpointWall, spec.checkpoint_interval);
+    // Simulated time of the checkpoint on disk (NaN: none); a resumed run starts from one.
+    double checkpoint_time = opt.resume ? solver.time() : std::nan("");
     const long steps_at_start = solver.steps();
     const double eps = 1e-9 * spec.output_interval;
+    double first_dt = 0.0;
+    int caught_signal = 0;
     std::string failure;
     try {
         for (;;) {
+            bool output_now = false;
             if (solver.time() >= next_output - eps) {
                 owner.output(wall_now());
                 ++outputs_done;
                 next_output = static_cast<double>(outputs_done) * spec.output_interval;
+                output_now = true;
             }
-            if (solver.time() >= spec.end_time - eps) break;
+            if (solver.time() >= spec.end_time - eps) {
+                // The final state, also when the end time is not a multiple of output.interval.
+                if (!output_now) {
+                    owner.output(wall_now());
+                    ++outputs_done;
+                }
+                break;
+            }
             if (const int sig = g_signal.load()) {
-                owner.write_checkpoint_now(outputs_done, next_output, wall_now());
-                owner.finish("interrupted", "signal " + std::to_string(sig), wall_now(), steps_at_start,
-                             wall_before);
-                throw Interrupted("interrupted by signal " + std::to_string(sig) + " at step " +
-                                  std::to_string(solver.steps()) +
-                                  ", t = " + config::format_real(solver.time()) +
-                                  " s; checkpoint written, continue with --resume");
+                caught_signal = sig;
+                break;
             }
             const double target = std::min(next_output, spec.end_time);
-            solver.step(static_cast<Real>(std::max(target - solver.time(), 1e-30)));
+            const double allowed = std::max(target - solver.time(), 1e-30);
+            solver.step(static_cast<Real>(allowed));
+            const double dt = static_cast<double>(solver.last_dt());
+            if (dt < 0.999 * allowed) { // a step the solver's stability limit chose, not the output time
+                if (first_dt == 0.0) first_dt = dt;
+                if (!(dt >= kMinStepRatio * first_dt))
+                    throw Error("the time step fell to " + config::format_real(dt) + " s, below " +
+                                config::format_real(kMinStepRatio) + " of the first step's " +
+                                config::format_real(first_dt) + " s");
+            }
             if (solver.steps() % 20 == 0) {
                 if (std::string bad = solver.find_non_finite(); !bad.empty())
                     throw Error("non-finite " + bad);
             }
-            progress.update(solver.steps(), solver.time(), static_cast<double>(solver.last_dt()),
-                            owner.particles());
-            if (wall_now() - last_checkpoint > spec.checkpoint_interval) {
+            progress.update(solver.steps(), solver.time(), dt, owner.particles());
+            if (wall_now() - last_checkpoint > checkpoint_wait) {
                 owner.write_checkpoint_now(outputs_done, next_output, wall_now());
+                checkpoint_time = solver.time();
                 last_checkpoint = wall_now();
+                checkpoint_wait = spec.checkpoint_interval;
             }
         }
-    } catch (const Interrupted&) {
-        throw;
     } catch (const Error& e) {
         std::string detail = e.what();
         if (std::string bad = solver.find_non_finite(); !bad.empty()) detail = "non-finite " + bad;
+        const bool unstable =
+            detail.rfind("non-finite", 0) == 0 || detail.rfind("the time step fell", 0) == 0;
         failure = "the run stopped at step " + std::to_string(solver.steps()) +
                   ", t = " + config::format_real(solver.time()) + " s: " + detail +
-                  " (outputs up to then are kept; a run that went unstable needs a smaller sph.cfl or dx)";
+                  " (outputs up to then are kept" +
+                  (std::isfinite(checkpoint_time)
+                       ? "; checkpoint.h5 at t = " + config::format_real(checkpoint_time) + " s is kept"
+                       : std::string()) +
+                  (unstable ? "; a run that went unstable needs a smaller sph.cfl or dx)" : ")");
     }
     progress.done();
+    if (caught_signal)
+        interrupt(owner, solver, caught_signal, checkpoint, checkpoint_time, outputs_done, next_output,
+                  wall_now, steps_at_start, wall_before);
     if (!failure.empty()) {
-        owner.finish("failed", failure, wall_now(), steps_at_start, wall_before);
+        try {
+            owner.finish("failed", failure, wall_now(), steps_at_start, wall_before);
+        } catch (const Error& e) {
+            failure += "; and the outputs could not all be written: " + std::string(e.what());
+        }
         throw Error(failure);
     }
-    fs::remove(opt.out_dir / "checkpoint.h5");
-    return owner.finish("complete", "", wall_now(), steps_at_start, wall_before);
+    RunSummary sum = owner.finish("complete", "", wall_now(), steps_at_start, wall_before);
+    fs::remove(checkpoint); // only once every output is in place
+    return sum;
 }
-
 } // namespace granval::sph::run_detail

@@ -1,21 +1,20 @@
 #pragma once
 // Helpers for tests that run the granval executable: a shell command with its exit code and output, and a
 // reader of the CSV files it writes.
-#include <signal.h>
-#include <spawn.h>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
-#include <thread>
-
 #include <cstdio>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <signal.h>
+#include <spawn.h>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 #include <vector>
 
 namespace granval::test {
@@ -25,8 +24,8 @@ struct Result {
     std::string output; ///< stdout and stderr together
 };
 
-inline Result run(const std::string& args) {
-    const std::string cmd = std::string(GRANVAL_EXE) + " " + args + " 2>&1";
+/// Runs a shell command line (sh -c), stdout and stderr together.
+inline Result run_shell(const std::string& cmd) {
     Result r{-1, ""};
     FILE* pipe = popen(cmd.c_str(), "r");
     if (!pipe) return r;
@@ -35,6 +34,17 @@ inline Result run(const std::string& args) {
     const int status = pclose(pipe);
     r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return r;
+}
+
+inline Result run(const std::string& args) {
+    return run_shell(std::string(GRANVAL_EXE) + " " + args + " 2>&1");
+}
+
+/// granval under a file-size limit of `kib` KiB (ulimit -f): its writes past the limit fail as on a full
+/// disk.
+inline Result run_with_file_limit(const std::string& args, int kib) {
+    return run_shell("ulimit -f " + std::to_string(kib) + "; exec " + std::string(GRANVAL_EXE) + " " + args +
+                     " 2>&1");
 }
 
 /// Starts granval with `args` (split at spaces, output discarded), waits until `ready` exists and then
@@ -66,10 +76,12 @@ inline int run_and_interrupt(const std::string& args, const std::filesystem::pat
 
 inline std::string source(const std::string& rel) { return std::string(GRANVAL_SOURCE_DIR) + "/" + rel; }
 
+/// A new, empty folder of its own (mkdtemp), so two test runs on one machine never share one.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-    const auto d = std::filesystem::temp_directory_path() / ("granval_regression_" + name);
-    std::filesystem::remove_all(d);
-    return d;
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / ("granval_regression_" + name + "_XXXXXX")).string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed for " + pattern);
+    return pattern;
 }
 
 /// Columns of a CSV file with a header line ('#' lines skipped), by name.

@@ -1,12 +1,13 @@
 // `granval simulate` end to end: the dam break against Martin & Moyce (1952), the hydrostatic tank, the
 // output folder, interruption and resume, and every bad-input path.
+#include "../file_size_limit.hpp"
 #include "cli_helpers.hpp"
-#include "martin_moyce.hpp"
+#include "granval/core/json.hpp"
 #include "granval/core/profile_series.hpp"
-
-#include <gtest/gtest.h>
+#include "martin_moyce.hpp"
 
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace granval::test;
 namespace fs = std::filesystem;
@@ -90,9 +91,11 @@ TEST(Simulate, InterruptedRunResumesToTheSameResult) {
         EXPECT_NEAR(a.at("front_x")[i], b.at("front_x")[i], 1e-12) << i;
         EXPECT_NEAR(a.at("kinetic_energy")[i], b.at("kinetic_energy")[i], 1e-10 * a.at("kinetic_energy")[i]) << i;
     }
-    // A changed case is refused.
+    // A changed case is refused, and leaves the folder's resolved case as it was.
+    const std::string resolved = read_text(cut / "case.resolved.toml");
     const Result changed = run(args + " --set sph.artificial_viscosity=0.5 --resume --out " + cut.string());
     EXPECT_NE(changed.code, 0);
+    EXPECT_EQ(read_text(cut / "case.resolved.toml"), resolved);
 }
 
 TEST(Simulate, RunThatLosesParticlesStopsWithWhenWhereAndKeepsItsOutput) {
@@ -122,6 +125,11 @@ TEST(Simulate, BadInputFailsWithAClearMessage) {
         {"simulate " + db + " --out " + out.string() + " --dx 1.0", "no water particle"},
         {"simulate " + db + " --out " + out.string() + " --dx 1e-5", "above the limit"},
         {"simulate " + db + " --out " + out.string() + " --end-time -1", "'time.end'"},
+        {"simulate " + db + " --out " + out.string() + " --end-time 0", "'time.end'"},
+        {"simulate " + db + " --out " + out.string() + " --dx 0", "'sph.dx'"},
+        {"simulate " + db + " --out " + out.string() + " --set time.end=inf", "'time.end'"},
+        {"simulate " + db + " --out " + out.string() + " --set output.interval=1e-12", "output.interval"},
+        {"simulate " + db + " --out " + out.string() + " --set output.profile_dx=1e-8", "output.profile_dx"},
         {"simulate " + db + " --out /proc/granval-cannot-write", "/proc/granval-cannot-write"},
     };
     for (const Case& c : cases) {
@@ -129,5 +137,64 @@ TEST(Simulate, BadInputFailsWithAClearMessage) {
         EXPECT_NE(r.code, 0) << c.args;
         EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.args << "\n" << r.output;
         EXPECT_FALSE(fs::exists(out / "run.json")) << c.args;
+    }
+}
+
+TEST(Simulate, TheFinalStateIsWrittenAtTheEndTime) {
+    // An end time that is not a multiple of output.interval (0.0025 s), and one below it: the last output of
+    // profiles, diagnostics and run.json is the end time.
+    for (const char* end : {"0.0037", "0.001"}) {
+        const fs::path out = fresh_dir("final_state");
+        const Result r = run("simulate " + source("data/cases/dambreak.toml") + " --out " + out.string() +
+                             " --dx 0.005 --quiet --set output.particles=false --end-time " + end +
+                             " --set 'case.name=\"tab\\there\"'");
+        ASSERT_EQ(r.code, 0) << r.output;
+        const double t_end = std::stod(end);
+        const granval::ProfileSeries p = granval::read_profile_series(out / "profiles.h5");
+        EXPECT_NEAR(p.t.back(), t_end, 1e-12) << end;
+        EXPECT_NEAR(read_csv(out / "diagnostics.csv").at("t").back(), t_end, 1e-12) << end;
+        // run.json is valid JSON also with a tab in the case name, and ends at the end time.
+        const granval::Json js = granval::Json::parse(read_text(out / "run.json"), "run.json");
+        EXPECT_EQ(js.at("case").string(), "tab\there");
+        EXPECT_NEAR(js.at("time").number(), t_end, 1e-12) << end;
+    }
+}
+
+TEST(Simulate, AFailedWriteNamesTheFileAndLeavesNothingIncomplete) {
+    // A file-size limit of 100 KiB (a full disk fails alike): the snapshots do not fit. The run stops with
+    // the file and the cause, exit 2, no crash, and what carries a final name reads back.
+    const fs::path out = fresh_dir("file_limit");
+    const Result r = run_with_file_limit("simulate " + source("data/cases/dambreak.toml") + " --out " +
+                                             out.string() + " --dx 0.005 --end-time 0.02 --quiet",
+                                         100);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("File too large"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("particles.h5"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out / "particles.h5")) << "an incomplete snapshot file under its final name";
+    EXPECT_FALSE(fs::exists(out / "particles.xdmf"));
+    if (fs::exists(out / "profiles.h5")) {
+        EXPECT_NO_THROW(granval::read_profile_series(out / "profiles.h5"));
+    }
+    EXPECT_NE(read_text(out / "run.json").find("\"status\": \"failed\""), std::string::npos);
+}
+
+TEST(Simulate, AnInterruptionWhoseCheckpointCannotBeWrittenSaysSo) {
+    // Ctrl-C under a file-size limit the checkpoint does not fit: no "checkpoint written", exit 2, and the
+    // message says that no checkpoint exists.
+    const fs::path out = fresh_dir("interrupt_limit");
+    int code = 0;
+    {
+        const FileSizeLimit limit(32 * 1024); // inherited by the child
+        code = run_and_interrupt(
+            "simulate " + source("data/cases/dambreak.toml") +
+                " --dx 0.003 --end-time 0.3 --quiet --set output.particles=false --out " + out.string(),
+            out / "case.resolved.toml", 0.3);
+    }
+    if (code == 0) GTEST_SKIP() << "the run finished before the signal";
+    EXPECT_EQ(code, 2);
+    EXPECT_FALSE(fs::exists(out / "checkpoint.h5"));
+    const std::string js = read_text(out / "run.json");
+    if (!js.empty()) {
+        EXPECT_NE(js.find("checkpoint not written"), std::string::npos) << js;
     }
 }

@@ -77,3 +77,54 @@ TEST(Case, DocumentationListsEveryKeyAsTheProgramPrintsIt) {
     EXPECT_NE(buf.str().find(sph::case_schema().markdown()), std::string::npos)
         << "docs/cases.md is out of date: regenerate it with `granval cases > docs/cases.md`";
 }
+
+TEST(Case, NonFiniteAndAbsurdValuesAreRefusedByKey) {
+    // Each names its key; none reaches the solver.
+    for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+             {"time.end=inf", "time.end"},
+             {"tank.length=inf", "tank.length"},
+             {"soil.youngs_modulus=inf", "soil.youngs_modulus"},
+             {"soil.youngs_modulus=1e300", "soil.youngs_modulus"},
+             {"soil.poisson_ratio=0.4999999", "soil.poisson_ratio"},
+             {"soil.density=1e-12", "soil.density"},
+             {"fluid.density=1e-12", "fluid.density"},
+             {"fluid.sound_speed=1e9", "fluid.sound_speed"},
+             {"output.interval=inf", "output.interval"},
+             {"output.profile_dx=1e-8", "output.profile_dx"},
+             {"sph.dx=0", "sph.dx"},
+             {"time.end=0", "time.end"}}) {
+        const std::string msg = error_of(kDamBreak, {set});
+        EXPECT_NE(msg.find(key), std::string::npos) << set << ": " << msg;
+    }
+    EXPECT_EQ(error_of(kDamBreak, {"soil.poisson_ratio=0.49", "output.profile_dx=0.001"}), "");
+}
+
+TEST(Case, TheRunEstimateRefusesRunsBeyondTheLimitsNamingTheKey) {
+    auto limit_error = [](const std::vector<std::string>& sets) {
+        try {
+            const sph::CaseSpec spec =
+                sph::resolve_case(config::parse(sph::case_schema(), kDamBreak, "case.toml", sets));
+            sph::check_run_limits(sph::estimate_run(spec), spec, "case.toml");
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(limit_error({}), "");
+    const std::string outputs = limit_error({"output.interval=1e-12"});
+    EXPECT_NE(outputs.find("output.interval"), std::string::npos) << outputs;
+    EXPECT_NE(outputs.find("--force"), std::string::npos) << outputs;
+    const std::string steps = limit_error({"time.end=1e7"});
+    EXPECT_NE(steps.find("particle-steps"), std::string::npos) << steps;
+    EXPECT_NE(steps.find("fluid.sound_speed"), std::string::npos) << steps;
+    // The estimate of the dam break: c0 = 10 sqrt(2 g 0.2) = 19.8 m/s, h = 2 dx, dt = 0.25 h / c0.
+    const sph::CaseSpec spec = sph::resolve_case(config::parse(sph::case_schema(), kDamBreak, "case.toml"));
+    const sph::RunEstimate e = sph::estimate_run(spec);
+    EXPECT_NEAR(e.water_dt, 0.25 * 0.01 / spec.sound_speed, 1e-12);
+    EXPECT_NEAR(e.steps, 0.1 / e.water_dt, 1e-6 * e.steps);
+    EXPECT_DOUBLE_EQ(e.outputs, 11.0); // t = 0, 0.01, ..., 0.1
+    EXPECT_DOUBLE_EQ(sph::estimate_run(sph::resolve_case(config::parse(sph::case_schema(), kDamBreak,
+                                                                       "case.toml", {"time.end=0.105"})))
+                         .outputs,
+                     12.0); // and the end time
+}

@@ -1,5 +1,6 @@
 // A particle set through a checkpoint file: every field of the integrator's state comes back, and the
 // density rate of files written before it was stored reads as zero.
+#include "file_size_limit.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/h5.hpp"
 #include "granval/sph/io/checkpoint.hpp"
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 using namespace granval;
@@ -75,5 +77,48 @@ TEST(Checkpoint, AnOlderFileWithoutDensityRateReadsZeroAndAWrongLengthIsAnError)
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("drho has 2 values, expected 3"), std::string::npos) << e.what();
     }
+    fs::remove(path);
+}
+
+TEST(Checkpoint, AFailedWriteKeepsTheLastGoodCheckpoint) {
+    const config::Config cfg = config::parse(case_schema(), R"(
+[tank]
+length = 0.5
+height = 0.2
+[water]
+column_length = 0.1
+column_height = 0.2
+[sph]
+dx = 0.005
+[time]
+end = 0.1
+)",
+                                             "case.toml");
+    const fs::path path =
+        fs::temp_directory_path() / ("granval_checkpoint_keep_" + std::to_string(getpid()) + ".h5");
+    CheckpointData<2, double> good;
+    good.fluid = three_particles();
+    good.steps = 7;
+    good.time = 0.1;
+    write_checkpoint(path, good, cfg);
+    CheckpointData<2, double> big = good;
+    big.steps = 8;
+    for (int i = 0; i < 20000; ++i)
+        big.fluid.add(Vec<2, double>{{1e-5 * i, 0.0}}, 1000.0, 0.01, 100 + i);
+    std::string message;
+    {
+        const test::FileSizeLimit limit(64 * 1024);
+        try {
+            write_checkpoint(path, big, cfg);
+        } catch (const Error& e) {
+            message = e.what();
+        }
+    }
+    EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+    EXPECT_NE(message.find(path.string()), std::string::npos) << message;
+    EXPECT_FALSE(fs::exists(fs::path(path.string() + ".partial")));
+    const CheckpointData<2, double> back = read_checkpoint<2, double>(path, cfg);
+    EXPECT_EQ(back.steps, 7) << "the checkpoint on disk is still the good one";
+    EXPECT_EQ(back.fluid.size(), 3u);
     fs::remove(path);
 }

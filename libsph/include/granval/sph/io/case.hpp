@@ -81,7 +81,8 @@ struct CaseSpec {
     double gate_x;              ///< m, column face for runout (the water or soil column's right edge)
     SoilSpec soil;              ///< present: a dry granular case (then no water)
     GateSpec gate;
-    std::size_t estimated_particles;
+    std::size_t estimated_particles;      ///< soil and water
+    std::size_t estimated_wall_particles; ///< walls (and the gate)
     /// Two-fluid case: a soil column in water (soil and water both set).
     [[nodiscard]] bool submerged() const { return soil.present && !water.empty(); }
     PoreFluidSpec pore;   ///< the soil-water interaction of a submerged case
@@ -95,6 +96,34 @@ CaseSpec resolve_case(const config::Config& cfg);
 /// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
 /// on a no-slip floor; 0 (none) on a free-slip floor without basal friction or with floor_friction off.
 [[nodiscard]] double floor_friction_coefficient(const SoilSpec& s);
+
+/// What a run will take, estimated from the case before it starts: the stability limits at rest, the
+/// outputs to time.end, the size of the files and of the state in memory.
+struct RunEstimate {
+    double particles = 0;      ///< soil, water and wall
+    double water_dt = 0;       ///< s, the water's first step (inf: no water)
+    double soil_dt = 0;        ///< s, the soil's first step (inf: no soil)
+    double steps = 0;          ///< steps of the stiffer phase through relaxation and time.end
+    double particle_steps = 0; ///< steps times the particles that take them
+    double outputs = 0;        ///< outputs to time.end, the final state included
+    double profile_bins = 0;   ///< x positions of one profile
+    double output_bytes = 0;   ///< particles.h5 and profiles.h5
+    double memory_bytes = 0;   ///< particle state and the profiles held in memory
+};
+RunEstimate estimate_run(const CaseSpec& spec);
+/// "1.2e+04 steps, 1e+02 outputs, ..." for the line simulate prints when it starts.
+std::string describe_estimate(const RunEstimate& estimate);
+
+/// The limits a run must stay within unless forced (simulate --force; docs/cases.md "Limits").
+inline constexpr double kMaxParticleSteps = 1e12; ///< about a day at 1e7 particle-steps/s
+inline constexpr double kMaxOutputs = 1e5;
+inline constexpr double kMaxProfileBins = 1e6;
+inline constexpr double kMaxOutputBytes = 100e9;
+inline constexpr double kMaxMemoryBytes = 16e9;
+
+/// Throws granval::Error naming `source`, the estimate, the limit and the keys that set it when the run
+/// would exceed a limit.
+void check_run_limits(const RunEstimate& estimate, const CaseSpec& spec, const std::string& source);
 
 /// Automatic numerical sound speed: 10 x the free-fall speed sqrt(2 g H) of the highest water column,
 /// which keeps density fluctuations near 1 % (Monaghan 1994).

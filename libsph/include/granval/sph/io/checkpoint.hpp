@@ -99,6 +99,12 @@ ParticleSet<Dim, Real> read_set(hid_t f, const std::string& group, const std::st
 } // namespace detail
 
 template <int Dim, class Real>
+CheckpointData<Dim, Real> read_checkpoint(const std::filesystem::path& path, const config::Config& cfg);
+
+/// Writes the checkpoint under a temporary name, reads it back, and only then renames it onto `path`: a
+/// failed write (full disk, file-size limit) throws naming the file and the cause and leaves the last good
+/// checkpoint as it was.
+template <int Dim, class Real>
 void write_checkpoint(const std::filesystem::path& path, const CheckpointData<Dim, Real>& ck, const config::Config& cfg) {
     AtomicFile out(path);
     {
@@ -116,21 +122,34 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData<Di
             names += (names.empty() ? "" : ",") + set.name;
         }
         h5::write_attribute(f, "sets", names);
-        h5::Handle fg = h5::create_group(f, "fields");
-        for (const auto& [name, values] : ck.fields) h5::write_dataset(fg, name, values);
+        {
+            h5::Handle fg = h5::create_group(f, "fields");
+            for (const auto& [name, values] : ck.fields)
+                h5::write_dataset(fg, name, values);
+        }
         detail::write_table(f, "diagnostics", ck.diagnostics);
         detail::write_table(f, "probes", ck.probes);
         detail::write_table(f, "profile_h", ck.profile_h);
         h5::write_dataset(f, "profile_t", ck.profile_t);
         h5::write_dataset(f, "profile_front", ck.profile_front);
+        h5::close_file(f, out.temp_path());
+    }
+    try {
+        const CheckpointData<Dim, Real> back = read_checkpoint<Dim, Real>(out.temp_path(), cfg);
+        if (back.steps != ck.steps || back.fluid.size() != ck.fluid.size() ||
+            back.sets.size() != ck.sets.size())
+            throw Error("it reads back with other contents");
+    } catch (const Error& e) {
+        throw Error("checkpoint '" + out.temp_path().string() + "' does not read back (" + e.what() +
+                    "); it was not kept");
     }
     out.commit();
 }
 
-template <int Dim, class Real>
-CheckpointData<Dim, Real> read_checkpoint(const std::filesystem::path& path, const config::Config& cfg) {
-    h5::Handle f = h5::open_file(path);
-    const auto stored = h5::read_attribute_string(f, "case");
+/// Refuses (granval::Error naming the key and both values) a checkpoint written under another case, except
+/// for the keys that may change between sessions.
+inline void check_resume_case(hid_t file, const std::filesystem::path& path, const config::Config& cfg) {
+    const auto stored = h5::read_attribute_string(file, "case");
     if (!stored) throw Error("checkpoint '" + path.string() + "' has no stored case");
     const config::Config then = config::parse(case_schema(), *stored, "checkpoint '" + path.string() + "'");
     static const std::set<std::string> may_change = {"time.end", "output.checkpoint_interval", "sph.threads",
@@ -151,6 +170,18 @@ CheckpointData<Dim, Real> read_checkpoint(const std::filesystem::path& path, con
                         " there, " + text(now).substr(1) + " now); only time.end, output.checkpoint_interval and "
                         "sph.threads may change when resuming");
     }
+}
+
+/// check_resume_case() of the checkpoint file at `path`.
+inline void check_resume_case(const std::filesystem::path& path, const config::Config& cfg) {
+    h5::Handle f = h5::open_file(path);
+    check_resume_case(f, path, cfg);
+}
+
+template <int Dim, class Real>
+CheckpointData<Dim, Real> read_checkpoint(const std::filesystem::path& path, const config::Config& cfg) {
+    h5::Handle f = h5::open_file(path);
+    check_resume_case(f, path, cfg);
     CheckpointData<Dim, Real> ck;
     ck.time = h5::read_attribute_double(f, "time").value();
     ck.steps = static_cast<long>(h5::read_attribute_int(f, "steps").value());

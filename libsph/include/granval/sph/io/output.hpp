@@ -30,10 +30,12 @@ public:
 
     void write(double time, const std::vector<SnapshotSet>& sets);
     /// Closes the file, renames it to particles.h5 and writes particles.xdmf for every snapshot written.
+    /// After a failed write() it leaves only particles.h5.partial; throws when the close or the rename fails.
     void finish();
     [[nodiscard]] std::size_t outputs() const { return times_.size(); }
 
 private:
+    void write_snapshot(double time, const std::vector<SnapshotSet>& sets);
     std::string xdmf() const;
     std::filesystem::path dir_;
     h5::Handle file_;
@@ -45,6 +47,7 @@ private:
     };
     std::vector<std::vector<SetLayout>> layout_; // per output, what the XDMF must reference
     bool finished_ = false;
+    bool failed_ = false; ///< a write failed: the file is never renamed into place
 };
 
 /// Rows of a CSV time series kept in memory (small: one row per output) and written atomically.

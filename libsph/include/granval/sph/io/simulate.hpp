@@ -14,6 +14,7 @@ struct RunOptions {
     std::filesystem::path out_dir;
     bool quiet = false;  ///< no progress lines
     bool resume = false; ///< continue from out_dir/checkpoint.h5
+    bool force = false;  ///< start even when the estimate exceeds the limits (check_run_limits)
     std::string case_file; ///< for provenance
 };
 
