@@ -103,8 +103,8 @@ void add_compare_command(CLI::App& app) {
         if (args->timings)
             std::printf("timings: read %.3f s, compare %.3f s, uncertainty %.3f s, report %.3f s\n", t.read,
                         t.compare, t.uncertainty, t.report);
-        if (args->strict && s.verdict() == "fail")
-            throw Error("case " + s.case_name + " fails its tolerances (see " +
+        if (args->strict && (s.verdict() == "fail" || s.verdict() == "insufficient data"))
+            throw Error("case " + s.case_name + " is judged '" + s.verdict() + "' (see " +
                         (rq.out / "index.html").string() + ")");
     });
 }

@@ -140,8 +140,9 @@ void add_validate_command(CLI::App& app) {
         rq.index_root = a.reports.empty() ? out.parent_path() : fs::path(a.reports);
         const compare::Scores s = compare::run_comparison(rq);
         print_scores(s, out);
-        if (a.strict && s.verdict() == "fail")
-            throw Error("case " + name + " fails its tolerances (see " + (out / "index.html").string() + ")");
+        if (a.strict && (s.verdict() == "fail" || s.verdict() == "insufficient data"))
+            throw Error("case " + name + " is judged '" + s.verdict() + "' (see " +
+                        (out / "index.html").string() + ")");
     });
 }
 

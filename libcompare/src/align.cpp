@@ -195,7 +195,16 @@ Aligned align(const ProfileSeries& experiment, const ProfileSeries& simulation, 
 
     double dx = opt.dx > 0.0 ? opt.dx : std::max(median_spacing(e.x), median_spacing(s.x));
     if (!(dx > 0.0)) dx = x_hi - x_lo;
-    const auto n = static_cast<std::size_t>(std::floor((x_hi - x_lo) / dx + 1e-9)) + 1;
+    // The aligned arrays hold positions x frames samples per series: bounded before they are allocated.
+    const double positions = std::floor((x_hi - x_lo) / dx + 1e-9) + 1.0;
+    const double frame_count = static_cast<double>(
+        std::count_if(e.t.begin(), e.t.end(), [&](double t) { return t >= t_lo && t <= t_hi; }));
+    if (positions * std::max(frame_count, 1.0) > kMaxAlignedSamples)
+        throw Error("compare: a grid spacing of " + fmt(dx) + " m gives " + fmt(positions) +
+                    " positions over [" + fmt(x_lo) + ", " + fmt(x_hi) + "] m at " + fmt(frame_count) +
+                    " frames, above the limit of " + fmt(kMaxAlignedSamples) +
+                    " samples; use a larger --grid-dx");
+    const auto n = static_cast<std::size_t>(positions);
     std::vector<double> grid(n);
     for (std::size_t i = 0; i < n; ++i)
         grid[i] = x_lo + static_cast<double>(i) * dx;

@@ -70,8 +70,23 @@ TimeMetrics time_metrics(const Aligned& a) {
     return m;
 }
 
+Coverage coverage(const Aligned& a) {
+    Coverage c;
+    std::size_t both = 0;
+    for (std::size_t i = 0; i < a.h_exp.size() && i < a.h_sim.size(); ++i)
+        if (std::isfinite(a.h_exp[i]) && std::isfinite(a.h_sim[i])) ++both;
+    c.samples = a.h_exp.empty() ? 0.0 : static_cast<double>(both) / static_cast<double>(a.h_exp.size());
+    std::size_t fronts = 0;
+    for (std::size_t i = 0; i < a.runout_exp.size() && i < a.runout_sim.size(); ++i)
+        if (std::isfinite(a.runout_exp[i]) && std::isfinite(a.runout_sim[i])) ++fronts;
+    c.fronts =
+        a.runout_exp.empty() ? 0.0 : static_cast<double>(fronts) / static_cast<double>(a.runout_exp.size());
+    return c;
+}
+
 std::vector<Scalar> scalar_metrics(const Aligned& a, const TimeMetrics& m, const CollapseDuration& de,
                                    const CollapseDuration& ds) {
+    const Coverage cov = coverage(a);
     const std::size_t nx = a.nx();
     SquaredError pooled;
     for (std::size_t it = 0; it < a.nt(); ++it) {
@@ -89,7 +104,7 @@ std::vector<Scalar> scalar_metrics(const Aligned& a, const TimeMetrics& m, const
         if (std::isfinite(e)) runout_ss += e * e, ++runout_n;
     const double runout_rms = runout_n ? std::sqrt(runout_ss / static_cast<double>(runout_n)) : kNaN;
     const double haus = max_of(m.hausdorff);
-    return {
+    std::vector<Scalar> out = {
         {"nrmse_h", rmse_all / a.column_height, "-",
          "RMSE of h pooled over every aligned frame and every position holding grains in either, / H0"},
         {"rmse_h", rmse_all, "m",
@@ -116,6 +131,11 @@ std::vector<Scalar> scalar_metrics(const Aligned& a, const TimeMetrics& m, const
         {"collapse_duration_sim", ds.duration, "s",
          "collapse duration of the simulation (NaN: never settles)"},
     };
+    // The runout scores count the frames whose fronts are known in both; the others the samples of h.
+    for (Scalar& s : out)
+        s.coverage =
+            s.key.rfind("runout", 0) == 0 || s.key.rfind("final_runout", 0) == 0 ? cov.fronts : cov.samples;
+    return out;
 }
 
 const Scalar* Comparison::find(std::string_view key) const {
@@ -155,6 +175,10 @@ Comparison compare_series(const ProfileSeries& experiment, const ProfileSeries& 
             {"collapse_duration_sim" + at, collapse_duration(simulation, o).duration, "s",
              "collapse duration of the simulation at " + std::string(label) + " the threshold"});
     }
+    const double samples = coverage(c.aligned).samples;
+    for (Scalar& s : c.scalars)
+        if (s.key.rfind("collapse_duration_", 0) == 0 && s.key != "collapse_duration_threshold")
+            s.coverage = samples;
     return c;
 }
 

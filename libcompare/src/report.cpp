@@ -184,15 +184,17 @@ std::string scores_table(const Scores& s) {
     std::ostringstream o;
     o << "<table class=\"scores\">\n<tr><th>score</th><th>value</th><th>unit</th><th>tolerance (|value| "
          "&le;)</th>"
-         "<th>result</th><th>definition</th></tr>\n";
+         "<th>result</th><th>coverage</th><th>definition</th></tr>\n";
     for (const ScoreEntry& e : s.scores) {
         const auto p = e.pass();
         o << "<tr class=\"score\" data-key=\"" << svg::escape(e.key) << "\"><td><code>" << svg::escape(e.key)
           << "</code></td><td class=\"num\">" << format_number(e.value, 4) << "</td><td>"
           << svg::escape(e.unit) << "</td><td class=\"num\">"
           << (e.tolerance ? format_number(*e.tolerance, 4) : "") << "</td><td>"
-          << (p ? html::badge(*p ? "pass" : "fail") : "") << "</td><td>" << svg::escape(e.doc)
-          << "</td></tr>\n";
+          << (p ? html::badge(e.coverage >= s.min_coverage ? (*p ? "pass" : "fail") : "insufficient data")
+                : "")
+          << "</td><td class=\"num\">" << format_number(100.0 * e.coverage, 3) << " %</td><td>"
+          << svg::escape(e.doc) << "</td></tr>\n";
     }
     o << "</table>\n";
     return o.str();
@@ -384,6 +386,8 @@ void write_report(const fs::path& dir, const ReportData& d) {
             h5::write_attribute(g, "column_height", a.column_height);
             h5::write_attribute(g, "column_area", a.column_area);
             h5::write_attribute(g, "column_height_source", a.column_height_source);
+            g.reset();
+            h5::close_file(file, out.temp_path());
         }
         out.commit();
     }

@@ -45,6 +45,8 @@ std::optional<bool> ScoreEntry::pass() const {
 }
 
 std::string Scores::verdict() const {
+    for (const ScoreEntry& e : scores)
+        if (e.tolerance && !(e.coverage >= min_coverage)) return "insufficient data";
     bool judged = false;
     for (const ScoreEntry& e : scores)
         if (auto p = e.pass()) {
@@ -84,8 +86,9 @@ Scores make_scores(const std::string& case_name, const Comparison& c, const Unce
     s.created_utc = utc_now();
     s.inputs = std::move(inputs);
     if (tol) s.tolerance_source = tol->source;
+    if (tol) s.min_coverage = tol->min_coverage;
     for (const Scalar& m : c.scalars) {
-        ScoreEntry e{m.key, m.value, m.unit, m.doc, std::nullopt};
+        ScoreEntry e{m.key, m.value, m.unit, m.doc, std::nullopt, m.coverage};
         if (tol) e.tolerance = tol->tolerance(m.key);
         s.scores.push_back(std::move(e));
     }
@@ -177,6 +180,7 @@ Json to_json(const Scores& s) {
     j["created_utc"] = s.created_utc;
     j["verdict"] = s.verdict();
     j["tolerance_source"] = s.tolerance_source;
+    j["min_coverage"] = s.min_coverage;
     Json inputs = Json::array();
     for (const InputFile& f : s.inputs) {
         Json i = Json::object();
@@ -194,6 +198,7 @@ Json to_json(const Scores& s) {
         i["unit"] = e.unit;
         i["doc"] = e.doc;
         i["tolerance"] = e.tolerance ? Json(*e.tolerance) : Json();
+        i["coverage"] = e.coverage;
         const auto p = e.pass();
         i["pass"] = p ? Json(*p) : Json();
         scores.push_back(i);
@@ -219,6 +224,7 @@ Scores scores_from_json(const Json& j, const std::string& where) {
         s.case_name = j.at("case", where).string();
         s.created_utc = j.at("created_utc", where).string();
         s.tolerance_source = j.at("tolerance_source", where).string();
+        if (const Json* m = j.find("min_coverage")) s.min_coverage = m->number();
         for (const Json& i : j.at("inputs", where).items())
             s.inputs.push_back(
                 {i.at("role", where).string(), i.at("path", where).string(), i.at("sha256", where).string()});
@@ -226,6 +232,7 @@ Scores scores_from_json(const Json& j, const std::string& where) {
             ScoreEntry e{i.at("key", where).string(), i.at("value", where).number(),
                          i.at("unit", where).string(), i.at("doc", where).string(), std::nullopt};
             if (const Json& t = i.at("tolerance", where); !t.is_null()) e.tolerance = t.number();
+            if (const Json* c = i.find("coverage")) e.coverage = c->number();
             s.scores.push_back(std::move(e));
         }
         s.alignment = j.at("alignment", where);

@@ -62,6 +62,7 @@ Tolerances parse_tolerances(std::string_view text, const std::string& source) {
     t.duration_threshold = cfg.real("validation.duration_threshold");
     t.profile_times = cfg.list("validation.profile_times");
     t.u_input = cfg.real("validation.u_input");
+    t.min_coverage = cfg.real("validation.min_coverage");
     return t;
 }
 

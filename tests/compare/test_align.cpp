@@ -1,5 +1,6 @@
 #include "granval/compare/align.hpp"
 #include "granval/compare/compare.hpp"
+#include "granval/compare/scores.hpp"
 #include "granval/core/collapse.hpp"
 #include "granval/core/error.hpp"
 #include "synthetic.hpp"
@@ -163,4 +164,52 @@ TEST(Align, InputsSwappedAreAnError) {
     const ProfileSeries es = e.series();
     const std::string msg = error_of([&] { align(es, es, {}, "a.h5", "b.h5"); });
     EXPECT_NE(msg.find("'simulation'"), std::string::npos) << msg;
+}
+
+TEST(Coverage, MissingSimulationDataIsInsufficientNotAgreement) {
+    // The simulation known only in its first and last output: every score would read as agreement on the
+    // two frames left. Each score carries the fraction of samples finite in both, and the verdict says the
+    // data are insufficient.
+    auto [e, s] = granval::compare::testing::mirrored_pair();
+    e.nx = s.nx = 351;
+    const ProfileSeries es = e.series();
+    ProfileSeries ss = s.series();
+    const Comparison whole = compare_series(es, ss, {}, "exp", "sim");
+    EXPECT_DOUBLE_EQ(whole.find("nrmse_h")->coverage, coverage(whole.aligned).samples);
+    EXPECT_GT(coverage(whole.aligned).samples, 0.99);
+    for (std::size_t it = 1; it + 1 < ss.nt(); ++it) {
+        for (std::size_t ix = 0; ix < ss.nx(); ++ix)
+            ss.h[it * ss.nx() + ix] = std::nan("");
+        ss.front[it] = std::nan("");
+    }
+    const Comparison holed = compare_series(es, ss, {}, "exp", "sim");
+    const Coverage cov = coverage(holed.aligned);
+    EXPECT_LT(cov.samples, 0.1);
+    EXPECT_LT(cov.fronts, 0.1);
+    EXPECT_DOUBLE_EQ(holed.find("nrmse_h")->coverage, cov.samples);
+    EXPECT_DOUBLE_EQ(holed.find("runout_error")->coverage, cov.fronts);
+
+    Tolerances tol;
+    for (const std::string& k : judged_metrics())
+        tol.max.emplace_back(k, 1e9);
+    tol.min_coverage = 0.8;
+    EXPECT_EQ(make_scores("c", whole, nullptr, &tol, {}, es, ss).verdict(), "pass");
+    const Scores sc = make_scores("c", holed, nullptr, &tol, {}, es, ss);
+    EXPECT_EQ(sc.verdict(), "insufficient data");
+    EXPECT_LT(sc.find("area_error")->coverage, 0.1);
+    tol.min_coverage = 0.0;
+    EXPECT_NE(make_scores("c", holed, nullptr, &tol, {}, es, ss).verdict(), "insufficient data");
+    // scores.json carries the coverage and the minimum.
+    const Scores back = scores_from_json(to_json(sc), "scores");
+    EXPECT_EQ(back.verdict(), "insufficient data");
+    EXPECT_DOUBLE_EQ(back.find("nrmse_h")->coverage, sc.find("nrmse_h")->coverage);
+}
+
+TEST(Align, AGridTooFineForMemoryIsRefusedBeforeItIsAllocated) {
+    auto [e, s] = granval::compare::testing::mirrored_pair();
+    CompareOptions opt;
+    opt.align.dx = 1e-9;
+    const std::string msg = error_of([&] { compare_series(e.series(), s.series(), opt, "exp", "sim"); });
+    EXPECT_NE(msg.find("--grid-dx"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("1e-09"), std::string::npos) << msg;
 }

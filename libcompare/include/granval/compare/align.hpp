@@ -13,6 +13,9 @@
 
 namespace granval::compare {
 
+/// Most samples (positions x frames) the aligned grid may hold per series: 5e7 doubles = 400 MB.
+inline constexpr double kMaxAlignedSamples = 5e7;
+
 /// The series in the gate frame: x' = flow_direction * (x - gate_x), increasing; gate_x' = 0, flow_direction
 /// = +1; front mapped the same way, so front' is the runout. Samples are reversed when flow_direction = -1.
 ProfileSeries to_gate_frame(const ProfileSeries& series);

@@ -29,13 +29,23 @@ struct TimeMetrics {
 };
 TimeMetrics time_metrics(const Aligned& aligned);
 
-/// One scalar score: a value with its unit and its definition.
+/// One scalar score: a value with its unit, its definition and the fraction of its samples that were
+/// finite in both series (1: every sample counted; below validation.min_coverage it is not judged).
 struct Scalar {
     std::string key;
     double value = 0.0;
     std::string unit;
     std::string doc;
+    double coverage = 1.0;
 };
+
+/// Fraction of the aligned (t, x) samples of h finite in both series, and of the aligned frames whose
+/// fronts are finite in both.
+struct Coverage {
+    double samples = 0.0;
+    double fronts = 0.0;
+};
+Coverage coverage(const Aligned& aligned);
 
 /// The overall scores (definitions in docs/compare.md; keys of the judged ones are tolerance keys minus
 /// "_max").

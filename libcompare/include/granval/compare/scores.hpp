@@ -20,6 +20,7 @@ struct ScoreEntry {
     std::string unit;
     std::string doc;
     std::optional<double> tolerance; ///< largest accepted |value|; none: reported, not judged
+    double coverage = 1.0;           ///< fraction of its samples finite in both series (Scalar::coverage)
     /// |value| <= tolerance; a NaN value (not computable, e.g. never settles) fails.
     [[nodiscard]] std::optional<bool> pass() const;
 };
@@ -37,13 +38,15 @@ struct Scores {
     std::string tolerance_source; ///< empty: not judged
     std::vector<InputFile> inputs;
     std::vector<ScoreEntry> scores;
+    double min_coverage = 0.0; ///< validation.min_coverage: a judged score below it makes "insufficient data"
     Json alignment;   ///< grid, frames, H0, A0, flow directions, fitted lag (reported only)
     Json uncertainty; ///< repeats, GCI per metric, V&V 20 per quantity
     std::map<std::string, std::string>
         reproducibility; ///< commit, build type, version, t0 method, calibration
     Json provenance;     ///< each series' free-text provenance
 
-    /// "pass" when every judged score passes, "fail" when one fails, "not judged" without tolerances.
+    /// "insufficient data" when a judged score's coverage is below min_coverage, else "pass" when every
+    /// judged score passes, "fail" when one fails, "not judged" without tolerances.
     [[nodiscard]] std::string verdict() const;
     [[nodiscard]] const ScoreEntry* find(std::string_view key) const;
 };

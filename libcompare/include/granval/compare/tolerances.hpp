@@ -26,6 +26,7 @@ struct Tolerances {
     double duration_threshold = CollapseDurationOptions{}.threshold; ///< -, validation.duration_threshold
     std::vector<double> profile_times; ///< s, validation.profile_times (empty: chosen automatically)
     double u_input = 0.0;              ///< -, validation.u_input
+    double min_coverage = 0.8;         ///< -, validation.min_coverage
     [[nodiscard]] std::optional<double> tolerance(std::string_view metric) const;
 };
 
