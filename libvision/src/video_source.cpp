@@ -80,7 +80,8 @@ VideoSource::VideoSource(const std::filesystem::path& path, double fps_override)
             std::ifstream probe(path, std::ios::binary);
             if (!probe) throw Error("video '" + path.string() + "' cannot be read (no permission?)");
         }
-        if (!capture_.open(path.string(), cv::CAP_FFMPEG) && !capture_.open(path.string(), cv::CAP_ANY))
+        // FFmpeg only: the other backends (GStreamer) print their own assertions on a file they cannot read.
+        if (!capture_.open(path.string(), cv::CAP_FFMPEG))
             throw Error("video '" + path.string() +
                         "' cannot be opened: not a container/codec OpenCV's FFmpeg backend decodes "
                         "(expected MP4/H.264, AVI/MJPEG or an image folder)");

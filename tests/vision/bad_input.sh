@@ -21,6 +21,8 @@ cal=$work/ok/CAL.toml
 expect 2 "missing.avi' does not exist" -- "$granval" extract "$work/missing.avi" --calibration "$cal" --out "$work/x.h5"
 head -c 20000 /dev/urandom >"$work/noise.mp4"
 expect 2 "noise.mp4" -- "$granval" extract "$work/noise.mp4" --calibration "$cal" --out "$work/x.h5"
+# Opened with the FFmpeg backend only: no other backend's assertion before granval's message.
+if grep -qi "gstreamer" "$work/out.txt"; then echo "FAIL: a GStreamer message for noise.mp4:"; cat "$work/out.txt"; fail=1; fi
 expect 2 "maps outside" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" --set roi.x_max=2.0 --out "$work/x.h5"
 expect 2 "'scale.floor'" -- "$granval" extract "$work/ok/clip.avi" --calibration "$cal" \
     --set 'scale.floor=[[10.0, 270.0], [10.0, 270.0]]' --out "$work/x.h5"
