@@ -81,19 +81,8 @@ TEST(Checkpoint, AnOlderFileWithoutDensityRateReadsZeroAndAWrongLengthIsAnError)
 }
 
 TEST(Checkpoint, AFailedWriteKeepsTheLastGoodCheckpoint) {
-    const config::Config cfg = config::parse(case_schema(), R"(
-[tank]
-length = 0.5
-height = 0.2
-[water]
-column_length = 0.1
-column_height = 0.2
-[sph]
-dx = 0.005
-[time]
-end = 0.1
-)",
-                                             "case.toml");
+    const config::Config cfg =
+        config::load(case_schema(), fs::path(GRANVAL_SOURCE_DIR) / "data" / "cases" / "dambreak.toml");
     const fs::path path =
         fs::temp_directory_path() / ("granval_checkpoint_keep_" + std::to_string(getpid()) + ".h5");
     CheckpointData<2, double> good;
