@@ -6,6 +6,7 @@ add_executable(granval
   cmd_render.cpp
   cmd_calibrate.cpp
   cmd_compare.cpp
+  cmd_profile.cpp
   cmd_report.cpp
   cmd_validate.cpp
   cmd_sweep.cpp)

@@ -19,6 +19,8 @@ void add_render_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+/// `granval profile`: other simulators' particle snapshots to profile series (libsph io).
+void add_profile_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 

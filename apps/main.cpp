@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     granval::app::add_calibrate_command(app);
     granval::app::add_compare_command(app);
     granval::app::add_report_command(app);
+    granval::app::add_profile_command(app);
     granval::app::add_validate_command(app);
     granval::app::add_sweep_command(app);
     try {

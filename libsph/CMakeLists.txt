@@ -3,6 +3,7 @@
 add_library(granval_sph
   src/case.cpp
   src/output.cpp
+  src/particle_snapshots.cpp
   src/run.cpp)
 add_library(granval::sph ALIAS granval_sph)
 target_include_directories(granval_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

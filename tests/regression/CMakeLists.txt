@@ -1,5 +1,5 @@
 # Small cases through the real executable (ctest label: regression).
-add_executable(test_regression_simulate test_simulate_cli.cpp test_dry_collapse_cli.cpp test_two_fluid_cli.cpp cli_helpers.hpp martin_moyce.hpp)
+add_executable(test_regression_simulate test_simulate_cli.cpp test_dry_collapse_cli.cpp test_two_fluid_cli.cpp test_profile_cli.cpp cli_helpers.hpp martin_moyce.hpp)
 target_link_libraries(test_regression_simulate PRIVATE GTest::gtest_main granval::core granval_warnings)
 target_compile_definitions(test_regression_simulate PRIVATE
   GRANVAL_EXE="$<TARGET_FILE:granval>" GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,6 +11,9 @@ granval_unit_test(test_sph
   test_pair_loops.cpp
   test_checkpoint.cpp)
 target_link_libraries(test_sph PRIVATE granval::sph)
+# Readers of other codes' particle files (granval profile): their own small executable, quick to build.
+granval_unit_test(test_sph_io test_particle_snapshots.cpp)
+target_link_libraries(test_sph_io PRIVATE granval::sph)
 target_compile_definitions(test_sph PRIVATE GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Every `omp simd` loop of libsph must vectorise in the build the tests run (Release, GCC): compiling
