@@ -45,6 +45,7 @@ void add_compare_command(CLI::App& app) {
         std::vector<std::string> resolutions;
         double lag_range = -1.0;
         double duration_threshold = 0.0;
+        double front_stop_distance = 0.0;
         bool strict = false, timings = false;
     };
     auto args = std::make_shared<Args>();
@@ -75,6 +76,11 @@ void add_compare_command(CLI::App& app) {
         "--duration-threshold", args->duration_threshold,
         "the collapse is over when the profile sweeps less than this fraction of H0 L0 in 0.1 s "
         "(default: validation.duration_threshold, else 0.01)");
+    CLI::Option* front_stop =
+        cmd->add_option("--front-stop-distance", args->front_stop_distance,
+                        "the front has stopped when it moves less than this in 0.1 s, m (default: "
+                        "validation.front_stop_distance, else one camera pixel)");
+    front_stop->check(CLI::PositiveNumber);
     cmd->add_option("--grid-dx", args->rq.grid_dx,
                     "spacing of the common x grid (m); default: the coarser series'");
     cmd->add_option("--case-name", args->rq.case_name,
@@ -83,7 +89,7 @@ void add_compare_command(CLI::App& app) {
     cmd->add_flag("--require-tolerances", args->rq.require_tolerances, "fail when no tolerances are found");
     cmd->add_flag("--strict", args->strict, "exit non-zero when a judged score fails its tolerance");
     cmd->add_flag("--timings", args->timings, "print the time each stage took");
-    cmd->callback([args, threshold] {
+    cmd->callback([args, threshold, front_stop] {
         compare::ComparisonRequest rq = args->rq;
         if (!args->tolerances.empty()) rq.tolerances = args->tolerances;
         if (!args->index.empty()) rq.index_root = args->index;
@@ -95,6 +101,7 @@ void add_compare_command(CLI::App& app) {
                             ": expected a fraction of the column area H0 L0 in (0, 1]");
             rq.duration_threshold = thr;
         }
+        if (front_stop->count() > 0) rq.front_stop_distance = args->front_stop_distance;
         for (const std::string& r : args->resolutions)
             rq.resolutions.push_back(parse_resolution(r));
         compare::ComparisonTimings t;

@@ -155,7 +155,33 @@ Comparison compare_series(const ProfileSeries& experiment, const ProfileSeries& 
             {"collapse_duration_sim" + at, collapse_duration(simulation, o).duration, "s",
              "collapse duration of the simulation at " + std::string(label) + " the threshold"});
     }
+    // End of motion by the front (libcore front_stop_duration), beside the area-based duration.
+    FrontStopOptions fs = options.front_stop;
+    if (!(fs.distance > 0.0)) fs.distance = front_stop_pixel(experiment);
+    const double fe = front_stop_duration(experiment, fs).duration;
+    const double fsim = front_stop_duration(simulation, fs).duration;
+    c.scalars.push_back({"front_stop_distance", fs.distance, "m",
+                         "largest front movement in 0.1 s at which the front counts as stopped"});
+    c.scalars.push_back({"front_stop_exp", fe, "s",
+                         "end of motion of the experiment by its front (NaN: still moving at its end)"});
+    c.scalars.push_back({"front_stop_sim", fsim, "s",
+                         "end of motion of the simulation by its front (NaN: still moving at its end)"});
+    c.scalars.push_back(
+        {"front_stop_error", relative(fsim, fe), "-", "(T_front,sim - T_front,exp) / T_front,exp"});
     return c;
+}
+
+double front_stop_pixel(const ProfileSeries& experiment) {
+    if (const auto it = experiment.provenance.find("pixel_size_m"); it != experiment.provenance.end()) {
+        try {
+            const double px = std::stod(it->second);
+            if (px > 0.0 && std::isfinite(px)) return px;
+        } catch (const std::exception&) { // not a number: fall back to the grid spacing
+        }
+    }
+    if (experiment.nx() >= 2) return std::abs(experiment.x[1] - experiment.x[0]);
+    throw Error(
+        "front stop: the experiment has neither a pixel_size_m nor two x samples to take one pixel from");
 }
 
 Uncertainty assess_uncertainty(const Comparison& main, const ProfileSeries& experiment,

@@ -1,12 +1,13 @@
 #include "granval/compare/pipeline.hpp"
 
-#include "granval/core/hash.hpp"
 #include "granval/compare/report.hpp"
 #include "granval/compare/report_index.hpp"
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
+#include "granval/core/hash.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -98,6 +99,10 @@ Scores run_comparison(const ComparisonRequest& rq, ComparisonTimings* timings) {
     opt.collapse.threshold = rq.duration_threshold
                                  ? *rq.duration_threshold
                                  : (tol ? tol->duration_threshold : CollapseDurationOptions{}.threshold);
+    if (rq.front_stop_distance)
+        opt.front_stop.distance = *rq.front_stop_distance;
+    else if (tol && std::isfinite(tol->front_stop_distance))
+        opt.front_stop.distance = tol->front_stop_distance;
     const Comparison c = compare_series(exp, sim, opt, "experiment '" + rq.experiment.string() + "'",
                                         "simulation '" + rq.simulation.string() + "'");
     tm.compare = seconds_since(t0);

@@ -60,6 +60,7 @@ Tolerances parse_tolerances(std::string_view text, const std::string& source) {
         t.max.emplace_back(j.key, cfg.real(std::string("validation.") + j.key + "_max"));
     t.lag_range = cfg.real("validation.lag_range");
     t.duration_threshold = cfg.real("validation.duration_threshold");
+    t.front_stop_distance = cfg.real("validation.front_stop_distance");
     t.profile_times = cfg.list("validation.profile_times");
     t.u_input = cfg.real("validation.u_input");
     return t;

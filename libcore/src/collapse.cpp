@@ -90,4 +90,33 @@ CollapseDuration collapse_duration(const ProfileSeries& s, const CollapseDuratio
     return out;
 }
 
+FrontStop front_stop_duration(const ProfileSeries& s, const FrontStopOptions& opt) {
+    if (!(opt.interval > 0.0))
+        throw Error("front stop: interval must be > 0 s, got " + std::to_string(opt.interval));
+    if (!(opt.distance > 0.0) || !std::isfinite(opt.distance))
+        throw Error("front stop: distance must be > 0 m, got " + std::to_string(opt.distance));
+    if (!(opt.min_quiet >= 0.0))
+        throw Error("front stop: min_quiet must be >= 0 s, got " + std::to_string(opt.min_quiet));
+    FrontStop out{std::numeric_limits<double>::quiet_NaN(), {}, {}};
+    if (s.nt() == 0) return out;
+    auto front_at = [&](double tq) {
+        const auto it = std::upper_bound(s.t.begin(), s.t.end(), tq);
+        if (it == s.t.begin()) return s.front.front();
+        if (it == s.t.end()) return s.front.back();
+        const std::size_t j = static_cast<std::size_t>(it - s.t.begin());
+        const double w = (tq - s.t[j - 1]) / (s.t[j] - s.t[j - 1]);
+        return (1.0 - w) * s.front[j - 1] + w * s.front[j];
+    };
+    const double t_last = s.t.back();
+    for (std::size_t it = 0; it < s.nt() && s.t[it] + opt.interval <= t_last + 1e-12; ++it) {
+        out.t.push_back(s.t[it]);
+        out.movement.push_back(std::abs(front_at(s.t[it] + opt.interval) - s.front[it]));
+    }
+    std::size_t k = out.movement.size();
+    while (k > 0 && out.movement[k - 1] < opt.distance)
+        --k; // NaN compares false: it ends the quiet stretch
+    if (k < out.movement.size() && t_last - out.t[k] >= opt.min_quiet - 1e-12) out.duration = out.t[k];
+    return out;
+}
+
 } // namespace granval

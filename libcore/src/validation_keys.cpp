@@ -44,6 +44,14 @@ void add_validation_keys(Schema& schema, bool tolerances_required) {
          .min = 0.0,
          .max = 1.0,
          .min_exclusive = true});
+    schema.add({.key = "validation.front_stop_distance",
+                .kind = Kind::Real,
+                .unit = "m",
+                .doc = "the front has stopped when it moves less than this in 0.1 s (beside the area-based "
+                       "duration); nan: one camera pixel, the experiment's pixel_size_m, else its x spacing",
+                .default_value = std::numeric_limits<double>::quiet_NaN(),
+                .min = 0.0,
+                .min_exclusive = true});
     schema.add({.key = "validation.profile_times", .kind = Kind::RealList, .unit = "s",
                 .doc = "times since release of the report's profile overlays; empty: six spread over the overlap",
                 .default_value = std::vector<double>{}, .min = 0.0});

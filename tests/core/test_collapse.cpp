@@ -121,3 +121,40 @@ TEST(FrontAtThickness, FindsWhereAWedgeThinsToTheThicknessAndStopsAtLongGaps) {
     EXPECT_THROW((void)granval::front_at_thickness(s, 0, 0.0, 0.006), granval::Error);
     EXPECT_THROW((void)granval::front_at_thickness(s, 1, 0.005, 0.006), granval::Error);
 }
+
+TEST(FrontStop, TheFrontStopsWhereItsMovementPerIntervalFallsBelowTheDistance) {
+    // front(t) = 0.06 + 0.14 (1 - exp(-t/tau)): it moves 0.14 exp(-t/tau) (1 - exp(-0.1/tau)) in 0.1 s.
+    const double tau = 0.1, distance = 0.001;
+    const ProfileSeries s = relaxing_column(tau, 2.0, 0.002);
+    const auto r = granval::front_stop_duration(s, {0.1, distance, 0.2});
+    const double expected = tau * std::log(0.14 * (1.0 - std::exp(-1.0)) / distance);
+    ASSERT_TRUE(std::isfinite(r.duration));
+    EXPECT_NEAR(r.duration, expected, 0.003);
+    ASSERT_EQ(r.t.size(), r.movement.size());
+    EXPECT_NEAR(r.movement.front(), 0.14 * (1.0 - std::exp(-1.0)), 1e-9);
+    // A larger distance counts the front as still earlier; a slower front stops later.
+    EXPECT_LT(granval::front_stop_duration(s, {0.1, 4 * distance, 0.2}).duration, r.duration);
+    EXPECT_GT(granval::front_stop_duration(relaxing_column(0.3, 4.0, 0.01), {0.1, distance, 0.2}).duration,
+              r.duration);
+}
+
+TEST(FrontStop, AFrontStillMovingAtTheEndOrUnknownHasNotStopped) {
+    ProfileSeries s = relaxing_column(0.1, 2.0, 0.01);
+    // Moving steadily to the end: never stops.
+    for (std::size_t i = 0; i < s.nt(); ++i)
+        s.front[i] = 0.06 + 0.05 * s.t[i];
+    EXPECT_TRUE(std::isnan(granval::front_stop_duration(s, {0.1, 0.001, 0.2}).duration));
+    // Still, but for less than min_quiet before the series ends: not called stopped.
+    for (std::size_t i = 0; i < s.nt(); ++i)
+        s.front[i] = 0.06 + 0.05 * std::min(s.t[i], 1.85);
+    EXPECT_TRUE(std::isnan(granval::front_stop_duration(s, {0.1, 0.001, 0.2}).duration));
+    // It moves 0.05 (1.85 - t) in the 0.1 s after t, below 1 mm from t = 1.83 on (0.01 s samples).
+    EXPECT_NEAR(granval::front_stop_duration(s, {0.1, 0.001, 0.05}).duration, 1.835, 0.0051);
+    // An unknown front late in the series ends any quiet stretch before it.
+    for (std::size_t i = 0; i < s.nt(); ++i)
+        s.front[i] = 0.06 + 0.05 * std::min(s.t[i], 0.5);
+    s.front[180] = std::nan("");
+    const auto r = granval::front_stop_duration(s, {0.1, 0.001, 0.05});
+    EXPECT_GT(r.duration, 1.8);
+    EXPECT_THROW(granval::front_stop_duration(s, {0.1, 0.0, 0.2}), granval::Error);
+}

@@ -45,7 +45,13 @@ std::vector<Scalar> scalar_metrics(const Aligned& aligned, const TimeMetrics& pe
 struct CompareOptions {
     AlignOptions align;
     CollapseDurationOptions collapse;
+    /// End of motion by the front; distance <= 0: one camera pixel (front_stop_pixel of the experiment).
+    FrontStopOptions front_stop;
 };
+
+/// One camera pixel of the experiment, m: its provenance pixel_size_m (granval extract writes it), else the
+/// spacing of its x grid. The default distance of the front-based end of motion.
+double front_stop_pixel(const ProfileSeries& experiment);
 
 struct Comparison {
     Aligned aligned;

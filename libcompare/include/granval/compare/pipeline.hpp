@@ -25,6 +25,8 @@ struct ComparisonRequest {
     std::optional<double> lag_range; ///< s; none: the tolerance file's validation.lag_range (0.1 without one)
     /// Collapse-duration threshold (fraction of H0 L0 per 0.1 s); none: validation.duration_threshold (0.01).
     std::optional<double> duration_threshold;
+    /// Front-stop distance (m per 0.1 s); none: validation.front_stop_distance, else one camera pixel.
+    std::optional<double> front_stop_distance;
     double grid_dx = 0.0;            ///< m, common grid spacing; 0: automatic
     std::optional<std::filesystem::path> index_root; ///< rewrite <root>/index.html afterwards
 };

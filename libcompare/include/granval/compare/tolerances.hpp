@@ -7,6 +7,7 @@
 #include "granval/core/schema.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct Tolerances {
     std::vector<std::pair<std::string, double>> max; ///< judged metric key -> largest accepted |value|
     double lag_range = 0.0;                          ///< s, validation.lag_range
     double duration_threshold = CollapseDurationOptions{}.threshold; ///< -, validation.duration_threshold
+    double front_stop_distance =
+        std::numeric_limits<double>::quiet_NaN(); ///< m, validation.front_stop_distance
     std::vector<double> profile_times; ///< s, validation.profile_times (empty: chosen automatically)
     double u_input = 0.0;              ///< -, validation.u_input
     [[nodiscard]] std::optional<double> tolerance(std::string_view metric) const;

@@ -1,7 +1,8 @@
 #pragma once
 // Collapse duration as Wang et al. 2017 (Phys. Fluids 29, 103307, Sec. III) define it: the collapse is over
 // when "the difference of the profiles between consecutive 0.1 s is negligible". Implemented once here, used
-// by the solver's diagnostics and by compare; and the deposit's edge at a given thickness.
+// by the solver's diagnostics and by compare; the end of motion by the front alone; and the deposit's edge at
+// a given thickness.
 #include "granval/core/profile_series.hpp"
 
 #include <vector>
@@ -31,6 +32,27 @@ struct CollapseDuration {
 /// of the series, provided the series goes on for at least `min_quiet` after t. Times of the series are used as they are (frame or output resolution); h(t + interval) is
 /// interpolated linearly in time. NaN heights are skipped.
 CollapseDuration collapse_duration(const ProfileSeries& series, const CollapseDurationOptions& options = {});
+
+/// End of motion by the front: the front has stopped when it moves less than `distance` over every
+/// `interval` from then to the end of the series. It sits beside the area-based duration: the area measure
+/// sees the whole surface settle, this one the front alone (a deposit whose top creeps while its edge is
+/// still, or the reverse, gives different answers).
+struct FrontStopOptions {
+    double interval = 0.1;  ///< s, as the area-based duration
+    double distance = 0.0;  ///< m, largest front movement per interval that counts as stopped (> 0)
+    double min_quiet = 0.2; ///< s, the quiet stretch must reach this far before the series ends (as above)
+};
+
+struct FrontStop {
+    double duration;              ///< s since release; NaN when the front never stops within the series
+    std::vector<double> t;        ///< s, times at which the movement was evaluated
+    std::vector<double> movement; ///< m, |front(t + interval) - front(t)| (NaN where a front is unknown)
+};
+
+/// The first time t after which |front(t + interval) - front(t)| stays below `distance` until the end of the
+/// series, provided the series goes on for at least `min_quiet` after t; front(t + interval) is interpolated
+/// linearly in time. A NaN front counts as movement (the front is not known to be still).
+FrontStop front_stop_duration(const ProfileSeries& series, const FrontStopOptions& options);
 
 /// The deposit's edge at a given thickness: from the gate (gate_x) along flow_direction, the farthest point
 /// of profile it where h reaches `thickness`, found through samples with h >= thickness and gaps (runs of
