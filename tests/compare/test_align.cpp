@@ -164,3 +164,31 @@ TEST(Align, InputsSwappedAreAnError) {
     const std::string msg = error_of([&] { align(es, es, {}, "a.h5", "b.h5"); });
     EXPECT_NE(msg.find("'simulation'"), std::string::npos) << msg;
 }
+
+TEST(FrontStop, CompareGivesTheFrontBasedEndOfMotionOfBothAtOneCameraPixel) {
+    // front(t) = R (1 - exp(-t/tau)) moves R exp(-t/tau) (1 - exp(-0.1/tau)) in 0.1 s: it falls below one
+    // pixel D at t = tau ln(R (1 - exp(-0.1/tau)) / D).
+    SyntheticCollapse e, s;
+    e.duration = s.duration = 3.0;
+    e.frame_interval = s.frame_interval = 0.01;
+    s.source = "simulation";
+    s.time_scale = 2 * e.time_scale;
+    ProfileSeries es = e.series();
+    es.provenance["pixel_size_m"] = "2e-4";
+    const Comparison c = compare_series(es, s.series(), {}, "exp", "sim");
+    const double D = 2e-4;
+    EXPECT_DOUBLE_EQ(c.value("front_stop_distance"), D);
+    auto expected = [&](double tau) {
+        return tau * std::log(e.final_runout * (1.0 - std::exp(-0.1 / tau)) / D);
+    };
+    EXPECT_NEAR(c.value("front_stop_exp"), expected(e.time_scale), 0.011);
+    EXPECT_NEAR(c.value("front_stop_sim"), expected(s.time_scale), 0.011);
+    EXPECT_NEAR(c.value("front_stop_error"), c.value("front_stop_sim") / c.value("front_stop_exp") - 1.0,
+                1e-12);
+    // Without a pixel size the experiment's x spacing is the pixel; a given distance overrides both.
+    const Comparison grid = compare_series(e.series(), s.series(), {}, "exp", "sim");
+    EXPECT_NEAR(grid.value("front_stop_distance"), std::abs(e.series().x[1] - e.series().x[0]), 1e-15);
+    CompareOptions opt;
+    opt.front_stop.distance = 0.005;
+    EXPECT_DOUBLE_EQ(compare_series(es, s.series(), opt, "exp", "sim").value("front_stop_distance"), 0.005);
+}
