@@ -14,7 +14,7 @@ void add_profile_command(CLI::App& app) {
     struct Args {
         std::vector<std::string> files, select;
         std::vector<double> times;
-        std::string out, format, zone, phase = "soil", x_name = "x", y_name = "y", csv;
+        std::string out, format, zone, phase = "soil", x_name = "x", y_name = "y", csv, source = "simulation";
         double dx = 0.0, bin_dx = 0.0, length = 0.0, gate_x = 0.0, max_gap = -1.0;
         double time_from_name = 0.0, column_height = 0.0, column_length = 0.0;
         int flow_direction = 1;
@@ -58,6 +58,10 @@ void add_profile_command(CLI::App& app) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--column-length", args->column_length, "initial column length L0, m (series attribute)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--source", args->source,
+                    "the series' source attribute: simulation (default), or experiment to put one code's run "
+                    "in the reference's place of compare")
+        ->check(CLI::IsMember({"simulation", "experiment"}));
     cmd->add_option("--csv", args->csv, "also write the series as CSV");
     cmd->callback([args] {
         if (!args->times.empty() && args->times.size() != args->files.size())
@@ -89,6 +93,7 @@ void add_profile_command(CLI::App& app) {
         if (args->column_length > 0.0) conv.column_length = args->column_length;
         ProfileSeries series = sph::io::profile_series_from_snapshots(snaps, conv);
         series.provenance["phase"] = args->phase;
+        series.source = args->source;
         write_profile_series(args->out, series);
         if (!args->csv.empty()) write_profile_series_csv(args->csv, series);
         std::cout << "profile: " << snaps.size() << " snapshots from " << args->files.size()
