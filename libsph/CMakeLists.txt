@@ -4,6 +4,9 @@ add_library(granval_sph
   src/case.cpp
   src/output.cpp
   src/particle_snapshots.cpp
+  src/snapshot_csv.cpp
+  src/snapshot_vtk.cpp
+  src/snapshot_tecplot.cpp
   src/run.cpp)
 add_library(granval::sph ALIAS granval_sph)
 target_include_directories(granval_sph PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
