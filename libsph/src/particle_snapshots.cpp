@@ -1,6 +1,7 @@
 #include "granval/sph/io/particle_snapshots.hpp"
 
 #include "granval/core/error.hpp"
+#include "granval/core/format.hpp"
 #include "granval/sph/base/particles.hpp"
 #include "granval/sph/operators/surface_profile.hpp"
 #include "snapshot_readers.hpp"
@@ -40,12 +41,7 @@ std::string read_text(const std::filesystem::path& path) {
     return ss.str();
 }
 
-std::string fmt(double v) {
-    std::ostringstream ss;
-    ss.precision(10);
-    ss << v;
-    return ss.str();
-}
+std::string fmt(double v) { return format_significant(v, 10); }
 
 /// A number at the start of `s` (after blanks), or nullopt.
 std::optional<double> parse_number(std::string_view s) {
