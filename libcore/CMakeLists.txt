@@ -9,7 +9,8 @@ add_library(granval_core
   src/validation_keys.cpp
   src/json.cpp
   src/format.cpp
-  src/hash.cpp)
+  src/hash.cpp
+  src/cpu_load.cpp)
 add_library(granval::core ALIAS granval_core)
 target_include_directories(granval_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

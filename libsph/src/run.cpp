@@ -6,6 +6,7 @@
 
 #include <iostream>
 #include <omp.h>
+#include <thread>
 
 namespace granval::sph {
 
@@ -28,7 +29,8 @@ RunSummary run_with_precision(const config::Config& cfg, const CaseSpec& spec, c
             return SoilRunner<2, Real, Cubic, SoilSolver<2, Real, Cubic>>(cfg, spec, opt).run();
         return SoilRunner<2, Real, Wendland, SoilSolver<2, Real, Wendland>>(cfg, spec, opt).run();
     }
-    if (spec.kernel == KernelKind::cubic_spline) return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
+    if (spec.kernel == KernelKind::cubic_spline)
+        return Runner<2, Real, CubicSpline<2, Real>>(cfg, spec, opt).run();
     return Runner<2, Real, WendlandC2<2, Real>>(cfg, spec, opt).run();
 }
 
@@ -53,6 +55,11 @@ RunSummary run_simulation(const config::Config& cfg, const RunOptions& opt) {
     }
     write_text_atomic(opt.out_dir / "case.resolved.toml", cfg.to_toml());
     if (spec.threads > 0) omp_set_num_threads(spec.threads);
+    if (threads_follow_load(spec)) { // the cores the other processes leave free (cpu_load.hpp)
+        CpuLoadMonitor load(omp_get_num_procs());
+        std::this_thread::sleep_for(std::chrono::milliseconds(250));
+        omp_set_num_threads(load.threads());
+    }
     if (!opt.quiet)
         std::cerr << "granval: case '" << spec.name << "': about " << spec.estimated_particles
                   << (spec.submerged()    ? " soil and water"

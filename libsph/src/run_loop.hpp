@@ -4,16 +4,17 @@
 // included by run.cpp only.
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/collapse.hpp"
+#include "granval/core/cpu_load.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/json.hpp"
 #include "granval/core/profile_series.hpp"
-#include "granval/sph/io/checkpoint.hpp"
 #include "granval/sph/base/kernels.hpp"
+#include "granval/sph/io/checkpoint.hpp"
 #include "granval/sph/io/output.hpp"
 #include "granval/sph/io/progress.hpp"
 #include "granval/sph/io/simulate.hpp"
-#include "granval/sph/solvers/soil_solver.hpp"
 #include "granval/sph/operators/surface_profile.hpp"
+#include "granval/sph/solvers/soil_solver.hpp"
 #include "granval/sph/solvers/two_fluid_solver.hpp"
 #include "granval/sph/solvers/water_solver.hpp"
 
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <omp.h>
 #include <optional>
@@ -218,6 +220,14 @@ inline constexpr double kMinStepRatio = 1e-3;
 /// Wall time before the first periodic checkpoint: early, so a crash in the first minutes loses little;
 /// then every output.checkpoint_interval.
 inline constexpr double kFirstCheckpointWall = 60.0;
+/// Wall seconds between two looks at the machine's load when the thread count follows it.
+inline constexpr double kThreadCheckWall = 10.0;
+
+/// Whether the thread count follows the machine's load (cpu_load.hpp): sph.threads = 0 and no
+/// OMP_NUM_THREADS in the environment.
+inline bool threads_follow_load(const CaseSpec& spec) {
+    return spec.threads == 0 && std::getenv("OMP_NUM_THREADS") == nullptr;
+}
 
 /// The time loop both runners share: outputs at fixed simulated-time intervals and one at the end time,
 /// checkpoints on Ctrl-C and every output.checkpoint_interval of wall time (the first after a minute), the
@@ -239,6 +249,11 @@ RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const R
     const fs::path checkpoint = opt.out_dir / "checkpoint.h5";
     double last_checkpoint = wall_now();
     double checkpoint_wait = std::min(kFirstCheckpointWall, spec.checkpoint_interval);
+    // sph.threads = 0: as many threads as the cores other processes leave free, looked at again every
+    // kThreadCheckWall (the pair loops' results do not depend on the thread count, neighbours.hpp).
+    std::optional<CpuLoadMonitor> load;
+    if (threads_follow_load(spec)) load.emplace(omp_get_num_procs());
+    double last_thread_check = wall_now();
     // Simulated time of the checkpoint on disk (NaN: none); a resumed run starts from one.
     double checkpoint_time = opt.resume ? solver.time() : std::nan("");
     const long steps_at_start = solver.steps();
@@ -283,6 +298,10 @@ RunSummary time_loop(Owner& owner, Solver& solver, const CaseSpec& spec, const R
                     throw Error("non-finite " + bad);
             }
             progress.update(solver.steps(), solver.time(), dt, owner.particles());
+            if (load && wall_now() - last_thread_check > kThreadCheckWall) {
+                omp_set_num_threads(load->threads());
+                last_thread_check = wall_now();
+            }
             if (wall_now() - last_checkpoint > checkpoint_wait) {
                 owner.write_checkpoint_now(outputs_done, next_output, wall_now());
                 checkpoint_time = solver.time();
