@@ -244,6 +244,9 @@ const config::Schema& case_schema() {
                .default_value = 5.0, .min = 0.0, .max = 100.0});
         s.add({.key = "sph.cfl", .kind = Kind::Real, .unit = "-", .doc = "Courant number of the acoustic time-step limit",
                .default_value = 0.25, .min = 0.0, .max = 1.0, .min_exclusive = true});
+        s.add({.key = "sph.soil_cfl", .kind = Kind::Real, .unit = "-",
+               .doc = "Courant number of the soil's elastic time-step limit, on its P-wave speed (0 = sph.cfl)",
+               .default_value = 0.0, .min = 0.0, .max = 1.0});
         s.add({.key = "sph.soil_substeps",
                .kind = Kind::Integer,
                .doc = "submerged cases: most soil sub-steps per water step. The skeleton's elastic limit "
@@ -260,7 +263,10 @@ const config::Schema& case_schema() {
                .default_value = std::string("no_slip"), .choices = {"no_slip", "free_slip"}});
         s.add({.key = "sph.precision", .kind = Kind::Choice, .doc = "floating-point type of the particle fields",
                .default_value = std::string("double"), .choices = {"double", "float"}});
-        s.add({.key = "sph.threads", .kind = Kind::Integer, .doc = "OpenMP threads; 0 = all cores",
+        s.add({.key = "sph.threads",
+               .kind = Kind::Integer,
+               .doc = "OpenMP threads; 0 = the cores that other processes leave free, looked at again every 10 s "
+                      "(OMP_NUM_THREADS, when set, decides instead)",
                .default_value = std::int64_t{0}, .min = 0.0, .max = 1024.0});
         s.add({.key = "time.end", .kind = Kind::Real, .unit = "s", .doc = "simulated time to reach", .min = 0.0,
                .min_exclusive = true});
@@ -464,6 +470,8 @@ CaseSpec resolve_case(const config::Config& c) {
     s.density_diffusion = c.real("sph.density_diffusion");
     s.artificial_viscosity = c.real("sph.artificial_viscosity");
     s.cfl = c.real("sph.cfl");
+    s.soil_cfl = c.real("sph.soil_cfl");
+    if (s.soil_cfl == 0.0) s.soil_cfl = s.cfl;
     s.wall_repulsion = c.real("sph.wall_repulsion");
     s.wall_layers = static_cast<int>(c.integer("sph.wall_layers"));
     s.wall_condition = wall_condition_of(c, "sph.wall_condition");
@@ -537,7 +545,7 @@ RunEstimate estimate_run(const CaseSpec& s) {
     if (s.soil.present) {
         const double E = s.soil.youngs_modulus, nu = s.soil.poisson_ratio;
         const double K = E / (3.0 * (1.0 - 2.0 * nu)), G = E / (2.0 * (1.0 + nu));
-        e.soil_dt = s.cfl * h / std::sqrt((K + 4.0 / 3.0 * G) / (s.soil.density * s.soil.solid_fraction));
+        e.soil_dt = s.soil_cfl * h / std::sqrt((K + 4.0 / 3.0 * G) / (s.soil.density * s.soil.solid_fraction));
     } else {
         e.soil_dt = inf;
     }

@@ -94,6 +94,7 @@ struct CaseSpec {
     double gravity;
     // numerics
     double dx, smoothing_ratio, density_diffusion, artificial_viscosity, cfl;
+    double soil_cfl = 0.25; ///< the soil's Courant number (sph.soil_cfl; = cfl unless given)
     double wall_repulsion; ///< D / (g H) of the pore water's wall force (models/wall_repulsion.hpp)
     KernelKind kernel = KernelKind::wendland_c2;
     WallCondition wall_condition = WallCondition::NoSlip; ///< the fluid's velocity condition at walls

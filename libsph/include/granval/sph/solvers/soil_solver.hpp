@@ -75,7 +75,7 @@ public:
           inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
           dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
                                                         static_cast<Real>(c.soil.k3))) {
-        criteria_.cfl = static_cast<Real>(c.cfl);
+        criteria_.cfl = static_cast<Real>(c.soil_cfl);
         wave_speed_ = model_.elastic_wave_speed(bulk_density_);
         w_dx_ = kernel_.W(static_cast<Real>(c.dx));
         grid_ = tank_grid<Dim, Real>(c, kernel_.support());
