@@ -397,3 +397,14 @@ TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquati
         << "the sheared skeleton compacted (state: " << dstate / sheared << ")";
     EXPECT_GT(dstate, dpacking);
 }
+
+TEST(SoilSolver, SoilCourantNumberSetsTheSoilsStepApartFromTheWaters) {
+    // sph.soil_cfl = 0 (default) takes sph.cfl; given, it alone scales the soil's elastic limit.
+    EXPECT_DOUBLE_EQ(soil_case().soil_cfl, 0.2);
+    Solver same(soil_case());
+    Solver half(soil_case({"sph.soil_cfl=0.1"}));
+    same.initialise();
+    half.initialise();
+    EXPECT_EQ(soil_case({"sph.soil_cfl=0.1"}).cfl, 0.2);
+    EXPECT_NEAR(half.stable_dt() / same.stable_dt(), 0.5, 1e-12);
+}
