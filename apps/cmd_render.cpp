@@ -55,7 +55,26 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--gate-speed", o.gate_speed, "m/s the gate rises")->capture_default_str();
     cmd->add_option("--seed", o.seed, "random seed (texture, noise)")->capture_default_str();
     cmd->add_option("--name", o.name, "file stem of the video")->capture_default_str();
+    cmd->add_option(
+           "--grains", o.grains_px,
+           "draw discrete beads of this diameter, px (0: a continuous grain layer); the truth is the "
+           "upper envelope of the beads drawn")
+        ->capture_default_str();
+    cmd->add_option("--particles", o.particles,
+                    "with --grains: place the beads at a run's particles (particles.h5) instead of packing "
+                    "them under the profiles");
+    cmd->add_option("--particle-set", o.particle_set, "particle set of the grains in particles.h5")
+        ->capture_default_str();
+    cmd->add_option("--rolling-beads", o.rolling_beads, "with --grains: beads rolling ahead of the front")
+        ->capture_default_str();
+    cmd->add_option("--exposure", o.exposure,
+                    "with --grains: shutter open for this fraction of a frame (motion blur from sub-frames)")
+        ->capture_default_str();
+    cmd->add_option("--start-after", o.start_after,
+                    "s after the release at which the clip starts (no still frames; default: still frames)");
     cmd->callback([args, cmd] {
+        if (!args->opt.particles.empty() && !(args->opt.grains_px > 0))
+            throw Error("render: --particles places beads; give --grains D_px as well");
         if (args->profiles.empty() == args->analytic.empty())
             throw Error("render: give either a profile series file or --analytic dry|water");
         ProfileSeries series;

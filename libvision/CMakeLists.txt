@@ -3,6 +3,7 @@
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d ml)
 add_library(granval_vision
   src/calibration.cpp
+  src/calibration_check.cpp
   src/video_source.cpp
   src/rectifier.cpp
   src/background_model.cpp
@@ -15,6 +16,7 @@ add_library(granval_vision
   src/overlay_writer.cpp
   src/extractor.cpp
   src/analytic_collapse.cpp
+  src/bead_renderer.cpp
   src/renderer.cpp
   src/accuracy.cpp)
 add_library(granval::vision ALIAS granval_vision)

@@ -1,5 +1,5 @@
 granval_unit_test(test_vision test_calibration.cpp test_segmentation.cpp test_front_release.cpp test_render_extract.cpp
-  test_learned_segmentation.cpp)
+  test_learned_segmentation.cpp test_bead_renderer.cpp)
 target_link_libraries(test_vision PRIVATE granval::vision)
 target_compile_definitions(test_vision PRIVATE GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -20,6 +20,21 @@ granval_vision_regression(dry_left_h264 --analytic dry --flow-direction -1 --cod
 granval_vision_regression(water_cloud --analytic water --cloud --noise 3 --duration 0.5)
 granval_vision_regression(dry_tilt_png --analytic dry --tilt 6 --codec png --blur 1.2)
 granval_vision_regression(dry_lens --analytic dry --lens-k1 -0.12 --noise 3)
+
+# Bead-level footage (render --grains) through the learned segmentation: dry and water, both flow
+# directions, 30 and 500 fps. The issue's targets (surface RMSE <= 1 px, front RMSE <= 2 px, t0 within 1
+# frame) are met by t0 everywhere and by the surface of the first clip only; the limits here guard the
+# figures of docs/validation.md ("Bead-level footage") against regressions.
+function(granval_bead_regression name limits)
+  granval_vision_regression(${name} ${ARGN})
+  set_tests_properties(vision_${name} PROPERTIES ENVIRONMENT "VISION_LIMITS=${limits}")
+endfunction()
+set(bead_args --grains 8 --width 320 --height 200 --noise 2)
+granval_bead_regression(beads_dry_right_500 "1 4.5 1" --analytic dry ${bead_args} --fps 500 --duration 0.06)
+granval_bead_regression(beads_dry_left_30 "4.5 14 1" --analytic dry --flow-direction -1 ${bead_args} --fps 30)
+granval_bead_regression(beads_water_left_500 "4.2 7 1" --analytic water --flow-direction -1 ${bead_args} --fps 500
+  --duration 0.06 --codec h264)
+granval_bead_regression(beads_water_right_30 "2.1 7.5 1" --analytic water ${bead_args} --fps 30 --duration 0.6)
 
 add_test(NAME vision_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:granval>
          ${CMAKE_CURRENT_BINARY_DIR}/regression_bad_input)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # render_extract_check.sh GRANVAL CHECKER WORKDIR RENDER-ARGS...: render a clip, extract it with the real
-# executable, score it against the truth.
+# executable, score it against the truth. VISION_LIMITS="surface_px front_px t0_frames" overrides the
+# limits (default "0.5 1.0 1.0").
 set -euo pipefail
 granval=$1 checker=$2 work=$3
 shift 3
@@ -10,4 +11,5 @@ video=$(find "$work/footage" -maxdepth 1 \( -name 'clip.avi' -o -name 'clip.mp4'
 "$granval" extract "$video" --calibration "$work/footage/CAL.toml" --out "$work/profiles.h5" --overlay "$work/qa.avi" --csv "$work/profiles.csv"
 test -s "$work/qa.avi"
 test -s "$work/profiles.csv"
-"$checker" "$work/footage/truth.h5" "$work/profiles.h5" 0.5 1.0 1.0
+# shellcheck disable=SC2086
+"$checker" "$work/footage/truth.h5" "$work/profiles.h5" ${VISION_LIMITS:-0.5 1.0 1.0}

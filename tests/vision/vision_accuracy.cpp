@@ -5,6 +5,8 @@
 #include "granval/core/profile_series.hpp"
 #include "granval/vision/accuracy.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -24,6 +26,20 @@ int main(int argc, char** argv) {
             for (std::size_t k = 0; k < a.front_error_px.size(); ++k)
                 std::cout << "frame " << k << " front_error_px " << a.front_error_px[k] << " surface_rmse_px "
                           << a.surface_rmse_frame_px[k] << "\n";
+        if (const char* dump = std::getenv("VISION_ACCURACY_DUMP")) { // x, truth, extracted of one frame
+            const auto k = static_cast<std::size_t>(std::stoul(dump));
+            const double fps = std::stod(truth.provenance.at("fps"));
+            const auto frame = std::lround((extracted.t.at(k) + extracted.t0) * fps);
+            for (std::size_t it = 0; it < truth.nt(); ++it)
+                if (std::lround((truth.t[it] + truth.t0) * fps) == frame)
+                    for (std::size_t i = 0; i < extracted.nx(); ++i) {
+                        const double x = extracted.x[i];
+                        const auto j = static_cast<std::size_t>(
+                            std::lower_bound(truth.x.begin(), truth.x.end(), x) - truth.x.begin());
+                        if (j >= truth.nx()) break;
+                        std::cout << x << " " << truth.h_at(it, j) << " " << extracted.h_at(k, i) << "\n";
+                    }
+        }
         if (argc == 6) {
             const double ms = std::stod(argv[3]), mf = std::stod(argv[4]), mt = std::stod(argv[5]);
             bool ok = true;

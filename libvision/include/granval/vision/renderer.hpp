@@ -6,7 +6,11 @@
 // of grains above the moving surface, a timestamp overlay, blur, sensor noise, compression (MJPEG, H.264), an
 // optional perspective tilt and an optional radial lens distortion. Writes the video, the CAL.toml that
 // calibrates it and the truth profile series at the frame times (truth.h5, t = 0 at the release, t0 = the
-// release in video time).
+// release in video time). With grains_px > 0 the grains are discrete shaded beads (bead_renderer.hpp) with
+// dark gaps, speckle, beads rolling ahead of the front, a bright floor edge, a faint back-glass reflection, a
+// beige gate plate that lifts, motion blur from sub-frames averaged over the exposure, bubbles and a
+// suspended cloud under water; the truth is then the upper envelope of the beads drawn, averaged over the
+// sub-frames of each frame.
 #include "granval/core/profile_series.hpp"
 
 #include <filesystem>
@@ -42,6 +46,13 @@ struct RenderOptions {
     double front_min_height = 0.002; ///< m, front definition written to CAL.toml and used for the truth
     unsigned seed = 1;
     std::string name = "clip"; ///< file stem of the video
+    // Bead-level footage (docs/vision.md, "Bead-level footage"): grains_px > 0 draws discrete beads.
+    double grains_px = 0.0;            ///< bead diameter, px; 0: grains as a continuous textured layer
+    std::filesystem::path particles;   ///< bead mode: place the beads at these particles (particles.h5)
+    std::string particle_set = "soil"; ///< the grains' particle set in particles.h5
+    int rolling_beads = 3;             ///< bead mode: beads rolling on the floor ahead of the front
+    double exposure = 0.5;             ///< bead mode: shutter open for this fraction of a frame (motion blur)
+    double start_after = -1.0;         ///< s after the release at which the clip starts; < 0: still frames
 };
 
 struct RenderResult {
