@@ -5,6 +5,7 @@
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
 #include "granval/vision/calibration.hpp"
+#include "granval/vision/calibration_check.hpp"
 #include "granval/vision/video_source.hpp"
 
 #include <iostream>
@@ -49,8 +50,8 @@ std::string point_list(const std::vector<std::string>& pts, const std::string& o
 
 void add_calibrate_command(CLI::App& app) {
     struct Args {
-        std::string out, chessboard, pattern = "9x6", check, roi;
-        std::vector<std::string> ruler, floor, image_points, tank_points, masks;
+        std::string out, chessboard, pattern = "9x6", roi, camera, distortion;
+        std::vector<std::string> ruler, floor, image_points, tank_points, masks, check;
         double spacing = 0.01, origin_x = 0.0, gate_x = 0.0, gate_width = 0.003, square = 0.01, fps = 0.0;
         double grain_diameter = 0.0, column_height = 0.0;
         int flow_direction = 1;
@@ -84,8 +85,14 @@ void add_calibrate_command(CLI::App& app) {
     cmd->add_option("--roi", a->roi, "region analysed: x_min,x_max,y_max in m");
     cmd->add_option("--mask", a->masks, "ignored image region x,y,w,h in px (repeat the option)");
     cmd->add_option("--fps", a->fps, "frame rate (needed for image folders)");
+    cmd->add_option("--camera", a->camera,
+                    "lens known from elsewhere: fx,fy,cx,cy in px (with --distortion; written to [lens])");
+    cmd->add_option("--distortion", a->distortion,
+                    "lens known from elsewhere: k1,k2,p1,p2,k3 (OpenCV's order; with --camera)");
     cmd->add_option("--check", a->check,
-                    "a video or image folder: check that the region maps inside its frames");
+                    "VIDEO: check that the region maps inside its frames; CAL.toml VIDEO: draw that "
+                    "calibration on the first frame as a PNG (--out, default CAL.check.png beside CAL)")
+        ->expected(1, 2);
     cmd->add_flag("--schema-markdown", a->schema_markdown,
                   "print the CAL.toml key reference (docs/calibration.md)");
     cmd->callback([a, cmd] {
@@ -93,10 +100,41 @@ void add_calibrate_command(CLI::App& app) {
             std::cout << vision::calibration_schema().markdown();
             return;
         }
+        if (a->check.size() == 2) { // draw an existing calibration
+            const vision::Calibration cal = vision::load_calibration(a->check[0]);
+            std::filesystem::path png = a->out;
+            if (png.empty()) png = std::filesystem::path(a->check[0]).replace_extension(".check.png");
+            if (png.extension() != ".png")
+                throw Error("calibrate --check: --out '" + png.string() + "' must end in .png");
+            vision::write_calibration_check(cal, a->check[1], png);
+            std::cout << "calibrate: " << a->check[0] << " drawn on the first frame of " << a->check[1]
+                      << " -> " << png.string() << "\n";
+            return;
+        }
         if (a->out.empty()) throw Error("calibrate: --out CAL.toml is required");
         if (cmd->count("--gate-x") == 0) throw Error("calibrate: --gate-x is required (m, the column face)");
         std::ostringstream t;
         vision::Calibration lens_only; // carries the lens model while the points are written
+        if (a->camera.empty() != a->distortion.empty())
+            throw Error(
+                "calibrate: a known lens needs both --camera fx,fy,cx,cy and --distortion k1,k2,p1,p2,k3");
+        if (!a->camera.empty() && !a->chessboard.empty())
+            throw Error("calibrate: give the lens either by --chessboard images or by --camera/--distortion");
+        if (!a->camera.empty()) {
+            const auto k = numbers(a->camera, 4, "--camera");
+            if (!(k[0] > 0 && k[1] > 0))
+                throw Error("calibrate: --camera '" + a->camera + "': fx and fy must be > 0 px");
+            const auto dist = numbers(a->distortion, 5, "--distortion");
+            lens_only.lens.enabled = true;
+            lens_only.lens.camera = cv::Matx33d(k[0], 0, k[2], 0, k[1], k[3], 0, 0, 1);
+            lens_only.lens.distortion = dist;
+            t << "[lens]\ncamera = [" << config::format_real(k[0]) << ", " << config::format_real(k[1])
+              << ", " << config::format_real(k[2]) << ", " << config::format_real(k[3])
+              << "]\ndistortion = [";
+            for (std::size_t i = 0; i < dist.size(); ++i)
+                t << (i ? ", " : "") << config::format_real(dist[i]);
+            t << "]\n";
+        }
         if (!a->chessboard.empty()) {
             const auto dims = a->pattern.find('x');
             if (dims == std::string::npos)
@@ -151,7 +189,7 @@ void add_calibrate_command(CLI::App& app) {
         }
         vision::Calibration cal = vision::parse_calibration(t.str(), "calibrate");
         if (!a->check.empty()) {
-            vision::VideoSource src(a->check, a->fps > 0 ? a->fps : 1.0);
+            vision::VideoSource src(a->check.front(), a->fps > 0 ? a->fps : 1.0);
             cal.check_against_frame(src.frame_size());
         }
         // Record the RMS values computed from the points.

@@ -480,10 +480,14 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
         cal.image_to_tank = scale_calibration(points(c.list("scale.ruler")), c.real("scale.spacing"),
                                               points(c.list("scale.floor")), c.real("scale.origin_x"),
                                               &cal.reprojection_rms_px, source_name);
+        cal.measured_points = points(c.list("scale.ruler"));
+        for (const cv::Point2d& p : points(c.list("scale.floor")))
+            cal.measured_points.push_back(p);
     } else {
         cal.image_to_tank =
             homography_calibration(points(c.list("homography.image")), points(c.list("homography.tank")),
                                    &cal.reprojection_rms_px, source_name);
+        cal.measured_points = points(c.list("homography.image"));
     }
     const std::vector<double>& cam = c.list("lens.camera");
     if (!cam.empty()) {

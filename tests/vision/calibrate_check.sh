@@ -25,3 +25,18 @@ grep -q "collinear" "$work/err.txt"
     --out "$work/beads.toml" >/dev/null
 grep -q "^grain_diameter = 0.004" "$work/beads.toml"
 grep -q "^column_height = 0.05" "$work/beads.toml"
+# A lens known from elsewhere lands in [lens]; clicked points are undistorted through it.
+"$granval" calibrate --ruler 88.4,270 --ruler 384.7,270 --spacing 0.2 --floor 88.4,270 --floor 384.7,270 \
+    --origin-x 0.05 --gate-x 0.06 --camera 400,400,199.5,149.5 --distortion -0.1,0,0,0,0 \
+    --out "$work/lens.toml" >/dev/null
+grep -q "^camera = \[400.0*, 400.0*, 199.5, 149.5\]" "$work/lens.toml"
+grep -q "^distortion = \[-0.1, 0.0*, 0.0*, 0.0*, 0.0*\]" "$work/lens.toml"
+if "$granval" calibrate --ruler 88.4,270 --ruler 384.7,270 --floor 88.4,270 --floor 384.7,270 --gate-x 0.06 \
+    --camera 400,400,199.5,149.5 --out "$work/half.toml" 2>"$work/err.txt"; then
+    echo "FAIL: --camera without --distortion accepted"; exit 1
+fi
+grep -q "needs both --camera" "$work/err.txt"
+# --check CAL.toml clip draws the calibration on the first frame.
+"$granval" calibrate --check "$work/CAL.toml" "$work/footage/clip.avi" --out "$work/check.png"
+test -s "$work/check.png"
+test ! -e "$work/check.png.partial.png"

@@ -62,6 +62,9 @@ public:
     double fps = 0.0;            ///< frames per second; 0: from the video file
     bool synthetic = false;      ///< rendered by granval render, not filmed (video.synthetic)
     std::vector<cv::Rect> masks; ///< image px: ignored regions (timestamps, labels)
+    /// Undistorted image px the map was made from: the ruler then the two floor points (scale), or the
+    /// homography's image points (for `granval calibrate --check`).
+    std::vector<cv::Point2d> measured_points;
     ExtractionSettings settings;
 
     std::string source;    ///< where it came from (for messages)
