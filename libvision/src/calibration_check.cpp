@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 namespace granval::vision {
 namespace {
@@ -33,6 +35,12 @@ void tank_box(cv::Mat& img, const Calibration& cal, double x0, double x1, double
 void label(cv::Mat& img, const std::string& text, cv::Point at, const cv::Scalar& colour) {
     cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 3, cv::LINE_AA);
     cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+}
+
+std::string num(double v) {
+    std::ostringstream o;
+    o << std::setprecision(4) << v;
+    return o.str();
 }
 
 cv::Point recorded(const Calibration& cal, cv::Point2d tank) {
@@ -77,16 +85,15 @@ cv::Mat draw_calibration(const Calibration& cal, const cv::Mat& frame) {
         y += 18;
     };
     line("floor y = 0", green);
-    line("region analysed x " + config::format_real(cal.x_min) + " .. " + config::format_real(cal.x_max) +
-             " m, y <= " + config::format_real(cal.y_max) + " m",
+    line("region analysed x " + num(cal.x_min) + " .. " + num(cal.x_max) + " m, y <= " + num(cal.y_max) +
+             " m",
          yellow);
-    line("gate x = " + config::format_real(cal.gate_x) + " m, flow " + (cal.flow_direction > 0 ? "+x" : "-x"),
-         blue);
+    line("gate x = " + num(cal.gate_x) + " m, flow " + (cal.flow_direction > 0 ? "+x" : "-x"), blue);
     line(std::string(cal.column_height > 0 ? "column" : "column (height unknown: lower half)") +
              " region (learned segmentation's grains)",
          magenta);
-    line(cal.method + " map points, reprojection RMS " + config::format_real(cal.reprojection_rms_px) +
-             " px" + (cal.masks.empty() ? "" : "; masks hatched"),
+    line(cal.method + " map points, reprojection RMS " + num(cal.reprojection_rms_px) + " px" +
+             (cal.masks.empty() ? "" : "; masks hatched"),
          red);
     return img;
 }

@@ -12,9 +12,12 @@ OverlayWriter::OverlayWriter(const std::filesystem::path& path, double fps, cv::
     scale_ = frame.width > max_width ? static_cast<double>(max_width) / frame.width : 1.0;
     out_size_ = cv::Size(static_cast<int>(std::lround(frame.width * scale_)) & ~1,
                          static_cast<int>(std::lround(frame.height * scale_)) & ~1);
+    // MPEG-4 part 2 (FFmpeg's mpeg4 encoder) in either container: encoding was most of the overlay's cost,
+    // and MJPEG (FFmpeg's or OpenCV's encoder) took three times as long per frame as this one
+    // (docs/benchmarks.md, "libvision").
     const bool avi = path.extension() == ".avi";
     const int fourcc =
-        avi ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+        avi ? cv::VideoWriter::fourcc('F', 'M', 'P', '4') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
     if (!writer_.open(path.string(), cv::CAP_FFMPEG, fourcc, fps, out_size_, true))
         throw Error("overlay video '" + path.string() +
                     "' cannot be written (folder missing or codec unavailable)");
@@ -23,8 +26,11 @@ OverlayWriter::OverlayWriter(const std::filesystem::path& path, double fps, cv::
 void OverlayWriter::write(const cv::Mat& frame, const Rectifier& grid, const std::vector<int>& columns,
                           const std::vector<double>& rows, double front_col, double gate_col,
                           const std::string& label, bool release_marker) {
-    cv::Mat out;
-    cv::resize(frame, out, out_size_, 0, 0, cv::INTER_AREA);
+    if (out_size_ == frame.size())
+        frame.copyTo(out_);
+    else
+        cv::resize(frame, out_, out_size_, 0, 0, cv::INTER_AREA);
+    cv::Mat& out = out_;
     const double sx = static_cast<double>(out_size_.width) / frame.cols;
     const double sy = static_cast<double>(out_size_.height) / frame.rows;
     auto to_out = [&](double col, double row) {

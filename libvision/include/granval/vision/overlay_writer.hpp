@@ -1,7 +1,8 @@
 #pragma once
 // QA overlay video: each frame with the detected surface (green), the front (red), the gate position (blue
 // tick) and the frame/time, with the release frame marked, so a person checks an extraction at a glance.
-// MJPEG in AVI for .avi, MPEG-4 part 2 (mp4v) otherwise. Frames wider than max_width are scaled down.
+// MJPEG in AVI for .avi (OpenCV's own encoder, quality 75), MPEG-4 part 2 (mp4v) otherwise. Frames wider than
+// max_width are scaled down.
 #include "granval/vision/rectifier.hpp"
 
 #include <filesystem>
@@ -27,6 +28,7 @@ private:
     cv::VideoWriter writer_;
     double scale_ = 1.0;
     cv::Size out_size_;
+    cv::Mat out_; // reused frame buffer
 };
 
 } // namespace granval::vision
