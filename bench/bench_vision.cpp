@@ -1,7 +1,10 @@
 // bench_vision: extraction speed against the raw decode rate of the same file, at the paper's frame size.
 //   bench_vision render DIR [frames] [codec]   renders a 1696 x 1710 clip of the analytic dry collapse into
-//   DIR bench_vision run DIR                       decodes it (raw rate), extracts it, prints fps and peak
-//   memory
+//   DIR bench_vision run DIR [ratio|gmm|forest] [overlay]
+//                                               decodes it (raw rate), extracts it with that segmentation
+//                                               (the learned ones for 4 mm beads, about 25 px here, and the
+//                                               column height of the clip), optionally writing the QA
+//                                               overlay as well, and prints the rates and peak memory
 // Run the two steps as separate processes so that the peak memory is the extraction's alone; pin to two
 // cores (taskset -c 0,1) to measure "on 2 cores". scripts/bench-vision.sh does both.
 #include "granval/core/error.hpp"
@@ -45,7 +48,8 @@ int main(int argc, char** argv) {
     try {
         const std::string mode = argc > 1 ? argv[1] : "";
         if (argc < 3 || (mode != "render" && mode != "run")) {
-            std::cerr << "usage: bench_vision render DIR [frames] [mjpg|h264] | bench_vision run DIR\n";
+            std::cerr << "usage: bench_vision render DIR [frames] [mjpg|h264] | bench_vision run DIR "
+                         "[ratio|gmm|forest] [overlay]\n";
             return 2;
         }
         const std::filesystem::path dir = argv[2];
@@ -69,7 +73,13 @@ int main(int argc, char** argv) {
         }
         const std::filesystem::path video = find_video(dir);
         cv::setNumThreads(2);
-        const auto cal = granval::vision::load_calibration(dir / "CAL.toml");
+        const std::string method = argc > 3 ? argv[3] : "ratio";
+        const bool overlay = argc > 4 && std::string(argv[4]) == "overlay";
+        std::vector<std::string> overrides{"segmentation.method=\"" + method + "\""};
+        if (method != "ratio")
+            overrides.insert(overrides.end(), {"tank.grain_diameter=0.004", "tank.column_height=0.08",
+                                               "segmentation.background_frames=2"});
+        const auto cal = granval::vision::load_calibration(dir / "CAL.toml", overrides);
         // Decode and extraction alternate, three times each, and the medians are reported: the machine is
         // shared, so single runs vary by tens of per cent.
         std::vector<double> decode, extract;
@@ -87,6 +97,7 @@ int main(int argc, char** argv) {
             decode.push_back(static_cast<double>(frames) / (now() - t));
             granval::vision::ExtractOptions opt;
             opt.video = video;
+            if (overlay) opt.overlay = dir / "bench_qa.avi";
             t = now();
             const auto res = granval::vision::extract_profiles(cal, opt);
             extract.push_back(static_cast<double>(res.frames_read) / (now() - t));
@@ -96,7 +107,8 @@ int main(int argc, char** argv) {
             std::sort(v.begin(), v.end());
             return v[v.size() / 2];
         };
-        std::cout << "video " << video.string() << " (" << frames << " frames, " << columns << " columns)\n"
+        std::cout << "video " << video.string() << " (" << frames << " frames, " << columns << " columns), "
+                  << "segmentation " << method << (overlay ? ", with the QA overlay" : "") << "\n"
                   << "raw decode:  " << median(decode) << " fps (runs";
         for (double d : decode)
             std::cout << " " << d;

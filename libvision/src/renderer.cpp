@@ -108,7 +108,7 @@ struct BeadFrameView {
 // One sub-frame of bead footage (linear grey levels, BGR float).
 void draw_bead_frame(const BeadFrameView& f, cv::Mat& img) {
     const RenderOptions& o = f.o;
-    const double s = f.s, d = f.bead_d, r = 0.5 * d;
+    const double s = f.s, d = f.bead_d;
     // Bubbles rising through the water from the column after the release, deterministic per seed.
     struct Bubble {
         double x, y, r;
@@ -116,7 +116,7 @@ void draw_bead_frame(const BeadFrameView& f, cv::Mat& img) {
     std::vector<Bubble> bubbles;
     if (o.water && f.t > 0)
         for (int b = 0; b < 12; ++b) {
-            const double start = 0.4 * hash01(b, 1, o.seed) * 0.4;
+            const double start = 0.16 * hash01(b, 1, o.seed); // s after the release
             if (f.t < start) continue;
             const double x = f.gate_x - f.dir * (0.2 + 1.4 * hash01(b, 2, o.seed)) * 0.05 +
                              0.004 * std::sin(30 * (f.t - start) + b);
@@ -183,7 +183,6 @@ void draw_bead_frame(const BeadFrameView& f, cv::Mat& img) {
                         .mul(tint);
                 c = c * (1 - cov) + bead * cov;
             }
-            (void)r;
             // The end wall behind the column.
             const double ecov = clamp01(0.5 + (f.wall_x - x) * f.dir * s);
             if (ecov > 0) c = c * (1 - ecov) + cv::Vec3d(70, 72, 75) * ecov;
