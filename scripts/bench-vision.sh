@@ -18,3 +18,6 @@ fi
 for codec in mjpg h264; do
     taskset -c 0,1 "$bench" run "$work/$codec"
 done
+# The learned segmentation (docs/benchmarks.md, "The learned segmentation") and the QA overlay's cost.
+taskset -c 0,1 "$bench" run "$work/mjpg" gmm
+taskset -c 0,1 "$bench" run "$work/mjpg" ratio overlay
