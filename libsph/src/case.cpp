@@ -211,6 +211,11 @@ const config::Schema& case_schema() {
                       "(the grains' real volume; dilatancy acts through the flow rule), dilatancy_state = its phi of "
                       "Eq. 8 (the authors' code); docs/models.md", .default_value = std::string("kinematic"),
                .choices = {"kinematic", "dilatancy_state"}});
+        s.add({.key = "fluid.drag_porosity", .kind = Kind::Choice,
+               .doc = "whose porosity phi_l enters the drag coefficient phi_l^2 rho~_l g / k of a soil-water pair "
+                      "(Eq. 14): grains = the soil particle's packing 1 - rho_s / rho~_s, water = the water "
+                      "particle's fraction (the authors' code); they differ at the column's surface; docs/models.md",
+               .default_value = std::string("grains"), .choices = {"grains", "water"}});
         s.add({.key = "fluid.fraction_relaxation_time", .kind = Kind::Real, .unit = "s",
                .doc = "time constant with which a water particle's volume fraction phi_l follows the soil around it (a "
                       "low-pass filter of the particle noise of the soil; docs/models.md); 0 = none (recommended)", .default_value = 0.0,
@@ -449,6 +454,8 @@ CaseSpec resolve_case(const config::Config& c) {
         pf.volume_fraction = option<VolumeFraction>(
             c, "fluid.volume_fraction",
             {{"kinematic", VolumeFraction::kinematic}, {"dilatancy_state", VolumeFraction::dilatancy_state}});
+        pf.drag_porosity = option<DragPorosity>(c, "fluid.drag_porosity",
+                                                {{"grains", DragPorosity::grains}, {"water", DragPorosity::water}});
         if (pf.hydraulic_conductivity == 0.0) {
             if (!(s.dynamic_viscosity > 0))
                 fail("fluid.hydraulic_conductivity = 0 asks for Kozeny-Carman, which needs fluid.dynamic_viscosity > 0 "

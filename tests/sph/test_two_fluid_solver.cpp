@@ -243,6 +243,37 @@ TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
     EXPECT_LT(smax - smin, 0.1) << "the soil's velocities were drawn towards the water's";
 }
 
+TEST(TwoFluidSolver, DragPorosityOfTheWaterDragsHarderAtTheColumnsSurfaceOnly) {
+    // fluid.drag_porosity = water takes phi_l of the water particle (the authors' code), grains that of the
+    // soil particle. Inside the column the two agree; at its surface the water's phi_l tends to 1, above the
+    // pack's porosity, so the soil there receives more momentum from the same relative motion.
+    auto gained = [](const std::string& porosity) {
+        Solver solver(submerged_case({"fluid.drag_porosity=" + porosity}));
+        solver.initialise();
+        auto& s = solver.soil();
+        for (std::size_t k = 0; k < s.size(); ++k)
+            s.v[0][k] = 0.1;
+        solver.drag_step(1e-6); // dt << tau: the explicit drag, linear in C_d
+        std::vector<double> lost(s.size());
+        for (std::size_t k = 0; k < s.size(); ++k)
+            lost[static_cast<std::size_t>(s.id[k])] = s.m[k] * (0.1 - s.v[0][k]);
+        return lost;
+    };
+    const std::vector<double> grains = gained("grains"), water = gained("water");
+    ASSERT_EQ(grains.size(), water.size());
+    double total_grains = 0.0, total_water = 0.0, largest_ratio = 0.0, smallest_ratio = 1e9;
+    for (std::size_t k = 0; k < grains.size(); ++k) {
+        ASSERT_GT(grains[k], 0.0);
+        total_grains += grains[k];
+        total_water += water[k];
+        largest_ratio = std::max(largest_ratio, water[k] / grains[k]);
+        smallest_ratio = std::min(smallest_ratio, water[k] / grains[k]);
+    }
+    EXPECT_GT(total_water, 1.02 * total_grains) << "the surface grains see clear water's phi_l";
+    EXPECT_GT(largest_ratio, 1.5) << "at the surface phi_l -> 1 against the pack's porosity";
+    EXPECT_GT(smallest_ratio, 0.8) << "inside the column the two porosities agree";
+}
+
 TEST(TwoFluidSolver, ColumnBehindClosedGateStaysAtRestInWater) {
     Solver solver(submerged_case());
     solver.initialise();

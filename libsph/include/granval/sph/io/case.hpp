@@ -28,6 +28,9 @@ enum class DilatancyModel { fixed, critical_state };
 enum class DilatancyFraction { state, packing };
 /// The solid fraction the pore water sees: the grains' real volume rho_s / rho~_s, or phi of Eq. (8).
 enum class VolumeFraction { kinematic, dilatancy_state };
+/// Whose porosity phi_l enters the drag coefficient C_d = phi_l^2 rho~_l g / k of a soil-water pair: the soil
+/// particle's packing (grains, the default) or the water particle's fraction (water, the authors' code).
+enum class DragPorosity { grains, water };
 enum class GateRemoval { instant, lifted, kept };
 /// none: the paper's rate-independent skeleton; viscous_number: friction and phi_eq depend on I_v
 /// (models/viscous_rheology.hpp; not in the paper's model).
@@ -68,6 +71,7 @@ struct PoreFluidSpec {
     double grain_diameter = 300e-6;  ///< m, d of Eq. (15)
     double min_fluid_fraction = 0.2; ///< floor of phi_l where the solid-fraction sum overshoots
     VolumeFraction volume_fraction = VolumeFraction::kinematic;
+    DragPorosity drag_porosity = DragPorosity::grains;
     double fraction_relaxation_time =
         0.0; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
 };

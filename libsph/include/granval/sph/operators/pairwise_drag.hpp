@@ -3,11 +3,13 @@
 // f_s = ... + C_d (v_l - v_s), f_l = -f_s, with C_d of Eq. (14), as a pairwise exactly relaxed exchange
 // between soil particles k and water particles j over one step dt (two_fluid_solver.hpp, docs/models.md):
 //     J_kj = V_k V_j W_kj m*_kj (1 - exp(-dt/tau_kj)) (v_j - v_k),   m* = 1 / (1/rho_k + 1/rho_j),
-//     dt/tau_kj = dt C_d (1/rho_k + 1/rho_j),   C_d = phi_l,k^2 rho~_j g / k,   phi_l,k = 1 - rho_k / rho~_s
-// (rho partial densities, rho~ intrinsic; models/darcy_drag.hpp). Acts on: soil particles (+J_kj) and water
-// particles (-J_kj); from: each other. Jacobi over the pairs: every impulse from the velocities before the
-// step, each computed once and applied to both particles, so momentum is conserved to round-off and no
-// velocity leaves the interval spanned before the step.
+//     dt/tau_kj = dt C_d (1/rho_k + 1/rho_j),   C_d = phi_l^2 rho~_j g / k,
+// phi_l the porosity of the pack at the grains, 1 - rho_k / rho~_s (fluid.drag_porosity = grains, the
+// default), or the water particle's fraction phi_l,j (= water, the authors' code); they differ at the
+// column's surface (rho partial densities, rho~ intrinsic; models/darcy_drag.hpp). Acts on: soil particles
+// (+J_kj) and water particles (-J_kj); from: each other. Jacobi over the pairs: every impulse from the
+// velocities before the step, each computed once and applied to both particles, so momentum is conserved to
+// round-off and no velocity leaves the interval spanned before the step.
 //
 // Parallel and deterministic for any thread count: the soil is sorted by cell row, and bands of 2 reach
 // rows (a contiguous range of soil particles each) are coloured even and odd. The water candidates of a
@@ -15,8 +17,8 @@
 // particle: the bands of a colour run in parallel, each band serially in index order, and every water
 // particle receives its impulses in the same order (even band first, then odd; within a band by soil
 // index) whatever the number of threads.
-#include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/models/darcy_drag.hpp"
 #include "granval/sph/operators/wcsph.hpp"
 
 #include <algorithm>
@@ -32,6 +34,7 @@ template <class Real>
 struct PairwiseDragScratch {
     std::array<std::vector<Real>, 2> water_dv; ///< momentum received by each water particle (per volume)
     std::vector<Real> water_inv_rho;           ///< 1 / rho_j
+    std::vector<Real> water_porosity2;         ///< the water's factor of C_d: phi_l,j^2, or 1 (grains)
 };
 
 namespace detail {
@@ -42,13 +45,15 @@ struct DragSoilParticle {
     Real x, y, vx, vy;
     Real inv_rho; ///< 1 / rho_k
     Real volume;  ///< V_k
-    Real rate;    ///< dt g phi_l,k^2 / k, so that dt / tau_kj = rate rho~_j (1/rho_k + 1/rho_j)
+    Real rate;    ///< dt g phi_l,k^2 / k (grains) or dt g / k (water), so that dt / tau_kj = rate q_j rho~_j
+                  ///< (1/rho_k + 1/rho_j), q_j the water's factor (DragWaterArrays::porosity2)
 };
 
 /// The water arrays the pairs read.
 template <class Real>
 struct DragWaterArrays {
     const Real *x, *y, *vx, *vy, *inv_rho, *volume, *intrinsic_density;
+    const Real* porosity2; ///< q_j: phi_l,j^2 (fluid.drag_porosity = water), or 1
 };
 
 /// The pairs of soil particle k with the water candidates of one block (for_each_block in wcsph.hpp: lane l
@@ -63,15 +68,15 @@ inline void drag_block(const Evaluator kernel_at, const DragSoilParticle<Real> k
     const Real *const wx = w.x + start, *const wy = w.y + start, *const wvx = w.vx + start,
                       *const wvy = w.vy + start;
     const Real *const winv = w.inv_rho + start, *const wvol = w.volume + start,
-                      *const wrt = w.intrinsic_density + start;
+                      *const wrt = w.intrinsic_density + start, *const wq = w.porosity2 + start;
     Real *const dx_out = dvx + start, *const dy_out = dvy + start;
     // check-vectorised: the Series = false instantiation stays scalar (relaxed_fraction() calls libm's expm1)
 #pragma omp simd
     for (int l = 0; l < decltype(lanes)::value; ++l) {
         const Real dx = k.x - wx[l], dy = k.y - wy[l];
         const Real weight = k.volume * wvol[l] * kernel_at.W(std::sqrt(dx * dx + dy * dy));
-        const Real S = k.inv_rho + winv[l]; // 1 / m*
-        const Real x = k.rate * wrt[l] * S; // dt / tau_kj
+        const Real S = k.inv_rho + winv[l];         // 1 / m*
+        const Real x = k.rate * wq[l] * wrt[l] * S; // dt / tau_kj
         const Real f = Series ? relaxed_fraction_series(x) : relaxed_fraction(x);
         const bool pair = l >= first && l < last && weight > Real(0);
         const Real c = pair ? weight * f / S : Real(0);
@@ -95,7 +100,8 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                             Real gravity, Real dt, ParticleSet<2, Real>& soil, const Real* soil_volume,
                             const CellList<2, Real>& soil_cells, ParticleSet<2, Real>& water,
                             const Real* water_volume, const Real* water_intrinsic_density,
-                            const CellList<2, Real>& water_cells, PairwiseDragScratch<Real>& scratch) {
+                            const CellList<2, Real>& water_cells, PairwiseDragScratch<Real>& scratch,
+                            const Real* water_fraction = nullptr) {
     constexpr std::size_t W = detail::kPairLanes<Real>;
     const std::size_t ns = soil.size(), n = water.size();
     if (ns == 0 || n == 0) return;
@@ -110,13 +116,16 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
     for (auto& dv : scratch.water_dv)
         dv.resize(n);
     scratch.water_inv_rho.resize(n);
+    scratch.water_porosity2.resize(n);
     Real* const dvx = scratch.water_dv[0].data();
     Real* const dvy = scratch.water_dv[1].data();
     Real* const inv_rho = scratch.water_inv_rho.data();
-    const detail::DragWaterArrays<Real> warr{water.x[0].data(),      water.x[1].data(), water.v[0].data(),
-                                             water.v[1].data(),      inv_rho,           water_volume,
-                                             water_intrinsic_density};
-    // Bounds of rho~_j and 1/rho_j over the reachable water, for the per-particle bound of dt/tau_kj.
+    Real* const q = scratch.water_porosity2.data();
+    const bool grains = water_fraction == nullptr; // the porosity is the soil particle's
+    const detail::DragWaterArrays<Real> warr{
+        water.x[0].data(), water.x[1].data(), water.v[0].data(),       water.v[1].data(),
+        inv_rho,           water_volume,      water_intrinsic_density, q};
+    // Bounds of q_j rho~_j and 1/rho_j over the reachable water, for the per-particle bound of dt/tau_kj.
     Real max_intrinsic = 0, max_inv_rho = 0;
     const auto kernel_at = kernel.evaluator();                                        // once, not per block
     const Real rate_per_porosity2 = dt * drag.coefficient(Real(1), Real(1), gravity); // dt g / k
@@ -127,7 +136,8 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
             dvx[j] = 0;
             dvy[j] = 0;
             inv_rho[j] = Real(1) / water.rho[j];
-            max_intrinsic = std::max(max_intrinsic, water_intrinsic_density[j]);
+            q[j] = grains ? Real(1) : water_fraction[j] * water_fraction[j];
+            max_intrinsic = std::max(max_intrinsic, q[j] * water_intrinsic_density[j]);
             max_inv_rho = std::max(max_inv_rho, inv_rho[j]);
         }
         for (std::int64_t colour = 0; colour < 2; ++colour) {
@@ -136,10 +146,10 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                 const std::size_t kb = soil_cells.row_begin(band * band_rows);
                 const std::size_t ke = soil_cells.row_begin(std::min(band * band_rows + band_rows, rows));
                 for (std::size_t k = kb; k < ke; ++k) {
-                    // Eq. (14) with the porosity of the pack where the grains are (the soil particle's
-                    // packing): a grain at the column's surface drags the clear water next to it as a grain
-                    // of the pack, not with the phi_l = 1 of that water.
-                    const Real porosity = Real(1) - soil.rho[k] / grain_density;
+                    // Eq. (14) by default with the porosity of the pack where the grains are (the soil
+                    // particle's packing): a grain at the column's surface drags the clear water next to it
+                    // as a grain of the pack, not with the phi_l = 1 of that water (the authors' choice).
+                    const Real porosity = grains ? Real(1) - soil.rho[k] / grain_density : Real(1);
                     const detail::DragSoilParticle<Real> sk{soil.x[0][k],
                                                             soil.x[1][k],
                                                             soil.v[0][k],

@@ -556,7 +556,8 @@ private:
     void exchange_drag(Real dt) {
         exchange_pairwise_drag(kernel_, drag_, grain_density_, static_cast<Real>(case_.gravity), dt,
                                soil_.soil(), soil_volume_.data(), soil_.cells(), water_, volume_.data(),
-                               rho_t_.data(), water_cells_, drag_scratch_);
+                               rho_t_.data(), water_cells_, drag_scratch_,
+                               case_.pore.drag_porosity == DragPorosity::water ? phi_l_.data() : nullptr);
     }
 
     CaseSpec case_;
