@@ -45,11 +45,46 @@ std::string point_list(const std::vector<std::string>& pts, const std::string& o
     return out + "]";
 }
 
+// video.frame_width/height: the size of the frames the points were measured on, from --frame-size WxH or the
+// --check clip (both given: they must agree). Empty, with a warning, when neither says.
+std::string frame_size_keys(const std::string& frame_size, const std::string& check, double fps) {
+    cv::Size size;
+    if (!frame_size.empty()) {
+        const auto x = frame_size.find('x');
+        std::size_t used_w = 0, used_h = 0;
+        try {
+            size.width = std::stoi(frame_size.substr(0, x), &used_w);
+            size.height = std::stoi(frame_size.substr(x + 1), &used_h);
+        } catch (const std::exception&) {
+            used_w = 0;
+        }
+        if (x == std::string::npos || used_w != x || used_h != frame_size.size() - x - 1 || size.width <= 0 ||
+            size.height <= 0)
+            throw Error("calibrate: --frame-size '" + frame_size +
+                        "': expected WIDTHxHEIGHT in px, e.g. 1280x800");
+    }
+    if (!check.empty()) {
+        const cv::Size clip = vision::VideoSource(check, fps > 0 ? fps : 1.0).frame_size();
+        if (size.area() && clip != size)
+            throw Error("calibrate: --frame-size " + frame_size + " but the --check clip '" + check +
+                        "' has " + std::to_string(clip.width) + " x " + std::to_string(clip.height) +
+                        " px frames");
+        size = clip;
+    }
+    if (!size.area()) {
+        std::cerr << "granval: warning: calibrate: the frame size is not recorded (give --check VIDEO or "
+                     "--frame-size WxH); extract cannot then refuse a clip of another size\n";
+        return "";
+    }
+    return "frame_width = " + std::to_string(size.width) + "\nframe_height = " + std::to_string(size.height) +
+           "\n";
+}
+
 } // namespace
 
 void add_calibrate_command(CLI::App& app) {
     struct Args {
-        std::string out, chessboard, pattern = "9x6", check, roi;
+        std::string out, chessboard, pattern = "9x6", check, roi, frame_size;
         std::vector<std::string> ruler, floor, image_points, tank_points, masks;
         double spacing = 0.01, origin_x = 0.0, gate_x = 0.0, gate_width = 0.003, square = 0.01, fps = 0.0;
         double grain_diameter = 0.0, column_height = 0.0;
@@ -84,6 +119,8 @@ void add_calibrate_command(CLI::App& app) {
     cmd->add_option("--roi", a->roi, "region analysed: x_min,x_max,y_max in m");
     cmd->add_option("--mask", a->masks, "ignored image region x,y,w,h in px (repeat the option)");
     cmd->add_option("--fps", a->fps, "frame rate (needed for image folders)");
+    cmd->add_option("--frame-size", a->frame_size,
+                    "WIDTHxHEIGHT of the frames the points were measured on (px; --check records it too)");
     cmd->add_option("--check", a->check,
                     "a video or image folder: check that the region maps inside its frames");
     cmd->add_flag("--schema-markdown", a->schema_markdown,
@@ -139,7 +176,8 @@ void add_calibrate_command(CLI::App& app) {
           << "\nflow_direction = " << a->flow_direction << "\n";
         if (a->grain_diameter > 0) t << "grain_diameter = " << config::format_real(a->grain_diameter) << "\n";
         if (a->column_height > 0) t << "column_height = " << config::format_real(a->column_height) << "\n";
-        t << "[video]\nfps = " << config::format_real(a->fps) << "\n";
+        t << "[video]\nfps = " << config::format_real(a->fps) << "\n"
+          << frame_size_keys(a->frame_size, a->check, a->fps);
         if (!a->masks.empty()) {
             t << "[masks]\nrects = [";
             for (std::size_t i = 0; i < a->masks.size(); ++i) {

@@ -17,6 +17,7 @@ void add_extract_command(CLI::App& app) {
         std::vector<std::string> overrides;
         std::string t0 = "";
         int every = 1;
+        bool strict = false;
     };
     auto args = std::make_shared<Args>();
     CLI::App* cmd = app.add_subcommand("extract", "Extract h(x,t), the front and t0 from side-view footage");
@@ -32,12 +33,16 @@ void add_extract_command(CLI::App& app) {
         "'auto' to detect it even when the calibration gives release.t0");
     cmd->add_option("--every", args->every, "keep every n-th frame")->check(CLI::PositiveNumber);
     cmd->add_option("--set", args->overrides, "override a calibration key: section.key=value");
+    cmd->add_flag(
+        "--strict", args->strict,
+        "fail on any skipped (undecodable or wrong-size) frame, gap in the frame times or truncation");
     cmd->callback([args] {
         const vision::Calibration cal = vision::load_calibration(args->calibration, args->overrides);
         vision::ExtractOptions opt;
         opt.video = args->video;
         if (!args->overlay.empty()) opt.overlay = args->overlay;
         opt.every = args->every;
+        opt.strict = args->strict;
         if (args->t0 == "auto") {
             opt.detect_t0 = true;
         } else if (!args->t0.empty()) {
@@ -62,7 +67,9 @@ void add_extract_command(CLI::App& app) {
         std::cout << "extract: " << r.frames_read << " frames (" << r.series.nt() << " kept) x "
                   << r.series.nx() << " columns in " << r.seconds << " s ("
                   << static_cast<double>(r.frames_read) / r.seconds << " fps)\n  release t0 = " << r.series.t0
-                  << " s (" << r.series.provenance.at("t0_method") << ")\n  segmentation "
+                  << " s (" << r.series.provenance.at("t0_method") << ")\n  frames read " << r.frames_read
+                  << ", skipped " << r.frames_skipped << ", gaps " << r.gaps << " (" << r.frames_missing
+                  << " frames missing)" << (r.truncated ? ", truncated" : "") << "\n  segmentation "
                   << r.series.provenance.at("segmentation") << "\n  unknown samples " << unknown << " of "
                   << r.series.h.size() << "\n  -> " << args->out << "\n";
     });

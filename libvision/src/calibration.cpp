@@ -159,6 +159,21 @@ Schema make_schema() {
            .doc = "frame rate; 0: from the file (required for image folders)",
            .default_value = 0.0,
            .min = 0.0});
+    s.add({.key = "video.frame_width",
+           .kind = Kind::Integer,
+           .unit = "px",
+           .doc = "width of the frames the calibration was made on (written by granval calibrate --check or "
+                  "--frame-size); extract refuses a clip of another size; 0: not recorded (a warning)",
+           .default_value = std::int64_t{0},
+           .min = 0.0,
+           .max = 100000.0});
+    s.add({.key = "video.frame_height",
+           .kind = Kind::Integer,
+           .unit = "px",
+           .doc = "height of the frames the calibration was made on; 0: not recorded",
+           .default_value = std::int64_t{0},
+           .min = 0.0,
+           .max = 100000.0});
     s.add({.key = "masks.rects",
            .kind = Kind::RealList,
            .unit = "px",
@@ -335,13 +350,74 @@ void Calibration::check_against_frame(cv::Size frame) const {
     }
     // Orientation: tank +y must point up in the image, and the pixel size must not vary wildly (folded or
     // near-singular homography).
-    const double p0 = pixel_size_at({x_min, 0.0}), p1 = pixel_size_at({x_max, y_max});
+    double p0 = pixel_size_at({x_min, 0.0}), p1 = p0;
+    for (const cv::Point2d& c : corners) {
+        const double p = pixel_size_at(c);
+        p0 = std::isfinite(p) ? std::min(p0, p) : 0.0;
+        p1 = std::isfinite(p) ? std::max(p1, p) : p1;
+    }
     const cv::Point2d up = to_image({x_min, y_max}) - to_image({x_min, 0.0});
-    if (!(p0 > 0 && p1 > 0) || p0 / p1 > 4 || p1 / p0 > 4 || !(up.y < 0)) {
+    if (!(p0 > 0 && p1 > 0) || p1 / p0 > 4 || !(up.y < 0)) {
         std::ostringstream msg;
-        msg << source << ": the calibration is degenerate over the region analysed (pixel size " << p0
-            << " m at (" << x_min << ", 0), " << p1 << " m at (" << x_max << ", " << y_max
-            << "); expected a non-singular map with tank +y pointing up in the image)";
+        msg << source << ": the calibration is degenerate over the region analysed (pixel size from " << p0
+            << " to " << p1 << " m over its corners; expected a non-singular map, the pixel size varying "
+            << "at most four-fold, with tank +y pointing up in the image)";
+        throw Error(msg.str());
+    }
+}
+
+void Calibration::check_frame_size(cv::Size frame, const std::string& where,
+                                   const std::function<void(const std::string&)>& warn) const {
+    if (frame_size.area() == 0) {
+        warn(source +
+             " does not record the frame size it was made for (video.frame_width, "
+             "video.frame_height); " +
+             where + " has " + std::to_string(frame.width) + " x " + std::to_string(frame.height) +
+             " px frames, taken as the calibrated size (granval calibrate --check VIDEO records it)");
+        return;
+    }
+    if (frame != frame_size)
+        throw Error(
+            where + " has " + std::to_string(frame.width) + " x " + std::to_string(frame.height) +
+            " px frames, but " + source + " was made for " + std::to_string(frame_size.width) + " x " +
+            std::to_string(frame_size.height) +
+            " px frames (video.frame_width, video.frame_height); a rescaled or cropped clip maps pixels "
+            "to the wrong tank metres: calibrate on this clip's frames");
+}
+
+void check_map_orientation(const cv::Matx33d& image_to_tank, double x_min, double x_max, double y_max,
+                           const std::string& where) {
+    // Tank -> image: g; its Jacobian determinant at a tank point is det(g) / w^3 (w: the homogeneous weight
+    // of the image point), in image coordinates with v down. The weight is affine in the tank point, so it
+    // keeps one sign over the (convex) region iff it has that sign at the four corners.
+    const cv::Matx33d g = image_to_tank.inv();
+    const double det = cv::determinant(g);
+    const std::vector<cv::Point2d> corners{{x_min, 0.0}, {x_max, 0.0}, {x_max, y_max}, {x_min, y_max}};
+    std::vector<double> w;
+    for (const cv::Point2d& c : corners)
+        w.push_back(g(2, 0) * c.x + g(2, 1) * c.y + g(2, 2));
+    const double scale = std::max({std::abs(w[0]), std::abs(w[1]), std::abs(w[2]), std::abs(w[3])});
+    for (std::size_t i = 0; i < 4; ++i)
+        for (std::size_t j = i + 1; j < 4; ++j)
+            if (!(w[i] * w[j] > 1e-12 * scale * scale)) {
+                std::ostringstream msg;
+                msg << where
+                    << ": the map folds over the region analysed: its horizon (the image line sent to "
+                    << "infinity) passes between tank corners (" << corners[i].x << ", " << corners[i].y
+                    << ") and (" << corners[j].x << ", " << corners[j].y
+                    << ") m; expected a homography without a fold (bow-tie: check that homography.image and "
+                       "homography.tank list the points in the same order)";
+                throw Error(msg.str());
+            }
+    // Image->tank with v up is orientation-preserving iff tank->image with v down has det < 0.
+    if (!(det / (w[0] * w[0] * w[0]) < 0) || !std::isfinite(det)) {
+        std::ostringstream msg;
+        msg << where << ": the map reverses orientation over the region analysed (tank x, y form a mirror "
+            << "image of the image's right and up; Jacobian determinant of image -> tank "
+            << -det / (w[0] * w[0] * w[0]) << " at (" << x_min << ", 0) m); expected tank +x and +y to turn "
+            << "like the image's right and up: check the point pairs' order, and mirror footage filmed "
+               "through "
+               "the back of the tank";
         throw Error(msg.str());
     }
 }
@@ -515,6 +591,13 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
         throw Error(source_name + ": tank.gate_x = " + config::format_real(cal.gate_x) +
                     " m lies outside the region analysed [" + config::format_real(cal.x_min) + ", " +
                     config::format_real(cal.x_max) + "] m");
+    check_map_orientation(cal.image_to_tank, cal.x_min, cal.x_max, cal.y_max, source_name);
+    cal.frame_size = {static_cast<int>(c.integer("video.frame_width")),
+                      static_cast<int>(c.integer("video.frame_height"))};
+    if ((cal.frame_size.width == 0) != (cal.frame_size.height == 0))
+        throw Error(source_name + ": video.frame_width = " + std::to_string(cal.frame_size.width) +
+                    " and video.frame_height = " + std::to_string(cal.frame_size.height) +
+                    "; expected both (px) or neither");
     cal.grain_diameter = c.real("tank.grain_diameter");
     cal.column_height = c.real("tank.column_height");
     cal.fps = c.real("video.fps");
@@ -522,6 +605,10 @@ Calibration parse_calibration(const std::string& toml_text, const std::string& s
     if (m.size() % 4)
         throw Error(source_name + ": key 'masks.rects' holds " + std::to_string(m.size()) +
                     " numbers; expected x, y, width, height quadruples");
+    for (double v : m)
+        if (!(v <= 1e6))
+            throw Error(source_name + ": key 'masks.rects' holds " + config::format_real(v) +
+                        "; expected pixel coordinates and sizes in [0, 1e6]");
     for (std::size_t i = 0; i < m.size(); i += 4)
         cal.masks.emplace_back(static_cast<int>(m[i]), static_cast<int>(m[i + 1]), static_cast<int>(m[i + 2]),
                                static_cast<int>(m[i + 3]));

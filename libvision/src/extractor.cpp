@@ -74,6 +74,8 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     const auto start = std::chrono::steady_clock::now();
     const std::string where = "video '" + opt.video.string() + "'";
     VideoSource src(opt.video, cal.fps);
+    src.set_strict(opt.strict);
+    cal.check_frame_size(src.frame_size(), where, opt.warn);
     const Rectifier grid(cal, src.frame_size());
     const ExtractionSettings& set = cal.settings;
     const std::vector<int> columns = output_columns(grid, cal.output_dx);
@@ -88,6 +90,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     for (int j : columns)
         out.x.push_back(grid.x_of_col(j));
     std::vector<std::int64_t> kept_frames;
+    std::vector<std::int64_t> positions; // per frame measured: its position on the frame grid
 
     // Band watched for the release: the gate +- release_band, all rows.
     const double c0 = grid.col_of_x(cal.gate_x - set.release_band),
@@ -102,10 +105,12 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     const bool learned = set.method != "ratio";
     cv::Mat frame, grey;
     std::int64_t last_index = -1;
-    PrefetchingReader reader(src); // decoding overlaps the measurement
+    PrefetchingReader reader(src);         // decoding overlaps the measurement
+    std::vector<std::int64_t> still_index; // their positions on the frame grid
     while (static_cast<int>(still.size()) < set.background_frames && reader.next(frame, last_index)) {
         grid.rectify(frame, grey);
         still.push_back(grey.clone());
+        still_index.push_back(last_index);
         if (opt.overlay || learned) still_bgr.push_back(frame.clone());
         reader.recycle(std::move(frame));
     }
@@ -157,6 +162,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             res.change.push_back(changed_fraction(diff));
         }
         g(band).copyTo(previous);
+        positions.push_back(index);
         if (segmentation) {
             grid.rectify_colour(*bgr, colour);
             segmentation->locate(colour, columns, samples);
@@ -189,7 +195,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         filter.push(std::move(pf));
     };
     for (std::size_t k = 0; k < still.size(); ++k)
-        process(static_cast<std::int64_t>(k), still[k], still_bgr.empty() ? nullptr : &still_bgr[k]);
+        process(still_index[k], still[k], still_bgr.empty() ? nullptr : &still_bgr[k]);
     {
         double mean = 0;
         for (double c : res.change)
@@ -205,17 +211,50 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     }
     filter.flush();
     if (overlay) overlay->close();
-    res.frames_read = last_index + 1;
+    res.frames_read = src.counts().read;
+    res.frames_skipped = src.counts().skipped;
+    res.gaps = src.counts().gaps;
+    res.frames_missing = src.counts().missing;
+    res.last_frame = src.last_index();
     res.truncated = src.truncated();
+    for (const std::string& note : src.notes())
+        opt.warn(note);
     if (res.truncated)
         opt.warn(where + " is truncated: the container announces " + std::to_string(src.expected_frames()) +
-                 " frames but frame " + std::to_string(res.frames_read) +
-                 " cannot be decoded; last good frame " + std::to_string(res.frames_read - 1) +
-                 ", the profiles up to it are kept");
+                 " frames but the stream ends after " + std::to_string(res.frames_read + res.frames_skipped) +
+                 "; last good frame " + std::to_string(res.last_frame) + ", the profiles up to it are kept");
+    // The release functions see one value per frame measured, frame k at k / fps; their times map back to
+    // the frame grid, piecewise linearly across gaps.
+    const auto video_time = [&](double t_seq) {
+        const double s = t_seq * src.fps();
+        const auto n = static_cast<double>(positions.size());
+        double p = 0;
+        if (s <= 0 || positions.size() < 2) {
+            p = static_cast<double>(positions.front()) + s;
+        } else if (s >= n - 1) {
+            p = static_cast<double>(positions.back()) + (s - (n - 1));
+        } else {
+            const auto k = static_cast<std::size_t>(std::floor(s));
+            const auto a = static_cast<double>(positions[k]), b = static_cast<double>(positions[k + 1]);
+            p = a + (s - static_cast<double>(k)) * (b - a);
+        }
+        return p / src.fps();
+    };
+    const auto grid_frame = [&](std::int64_t k) {
+        return k >= 0 && k < static_cast<std::int64_t>(positions.size())
+                   ? positions[static_cast<std::size_t>(k)]
+                   : k;
+    };
 
     // 2. The release: given, before the clip (the pile had already left the column), or detected.
     double t0 = opt.detect_t0 ? std::numeric_limits<double>::quiet_NaN() : opt.t0.value_or(set.t0);
     std::string t0_method = "given (release.t0 / --t0)";
+    if (std::isfinite(t0) && t0 > src.time_of(res.last_frame))
+        throw Error(where + ": the release t0 = " + config::format_real(t0) + " s (" +
+                    (opt.t0 ? "--t0" : "release.t0") + ") is later than the clip's last frame (frame " +
+                    std::to_string(res.last_frame) + " at " +
+                    config::format_real(src.time_of(res.last_frame)) +
+                    " s); expected a release time within the clip or before it");
     const double moved = std::max(cal.grain_diameter, set.release_band);
     // The ratio segmentation: a pile already past the gate in frame 0. (The learned one watches grains
     // escaping under the plate instead, below: a bright plate can read as grains in the profile.)
@@ -228,7 +267,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                  " m past the gate but the early runout does not grow; the release is detected from the gate "
                  "band instead; give --t0 SECONDS (negative: before the first frame) if it is known");
     if (e) {
-        t0 = e->t0;
+        t0 = video_time(e->t0);
         res.release_before_clip = true;
         res.t0_uncertainty = e->uncertainty;
         std::ostringstream m;
@@ -242,10 +281,12 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         // Learned segmentation: the release is when grains leave the column under the lifting plate.
         if (const auto r = release_from_escape(res.escaped, src.fps(), 0.1)) {
             res.release = *r;
+            res.release.t0 = video_time(r->t0);
+            res.release.first_changed = grid_frame(r->first_changed);
             res.release_detected = true;
-            t0 = r->t0;
+            t0 = res.release.t0;
             t0_method = "detected: grains leave the column past the gate, first frame " +
-                        std::to_string(r->first_changed);
+                        std::to_string(res.release.first_changed);
         }
     }
     if (!std::isfinite(t0)) {
@@ -255,7 +296,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             for (std::size_t k = 0; k < res.change.size(); ++k)
                 if (res.change[k] > res.change[kmax]) kmax = k;
             std::ostringstream msg;
-            msg << where << ": no release detected in frames 0.." << res.frames_read - 1
+            msg << where << ": no release detected in frames 0.." << res.last_frame
                 << ": the largest change in the gate band is "
                 << (res.change.empty() ? 0.0 : res.change[kmax]) << " of its pixels (frame " << kmax
                 << "), below the threshold of the still frames plus "
@@ -265,10 +306,12 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             throw Error(msg.str());
         }
         res.release = *r;
+        res.release.t0 = video_time(r->t0);
+        res.release.first_changed = grid_frame(r->first_changed);
         res.release_detected = true;
-        t0 = r->t0;
-        t0_method =
-            "detected: change in the gate band, first changed frame " + std::to_string(r->first_changed);
+        t0 = res.release.t0;
+        t0_method = "detected: change in the gate band, first changed frame " +
+                    std::to_string(res.release.first_changed);
     }
     // A pile that moved while its front never passed the gate flowed against tank.flow_direction.
     if (out.nt() >= 2 && !runout.empty()) {
@@ -296,10 +339,16 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     out.provenance["codec"] = src.codec();
     out.provenance["fps"] = config::format_real(src.fps());
     out.provenance["frames"] = std::to_string(res.frames_read);
+    out.provenance["frames_skipped"] = std::to_string(res.frames_skipped);
+    out.provenance["frame_gaps"] =
+        std::to_string(res.gaps) + " (" + std::to_string(res.frames_missing) + " frames missing)";
+    out.provenance["frame_times"] = src.codec() == "image folder" ? "frame numbers in the file names"
+                                    : src.timestamps_used()       ? "container timestamps"
+                                                                  : "frame count";
     out.provenance["frame_size"] =
         std::to_string(src.frame_size().width) + "x" + std::to_string(src.frame_size().height);
     out.provenance["truncated"] =
-        res.truncated ? "yes, last good frame " + std::to_string(res.frames_read - 1) : "no";
+        res.truncated ? "yes, last good frame " + std::to_string(res.last_frame) : "no";
     out.provenance["calibration_file"] = cal.source;
     if (cal.synthetic)
         out.provenance["synthetic"] = "rendered by granval render: known truth, not laboratory footage";

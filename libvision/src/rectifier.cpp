@@ -35,6 +35,14 @@ Rectifier::Rectifier(const Calibration& cal, cv::Size frame) : cal_(&cal) {
     } else {
         const double p = cal.pixel_size_at({0.5 * (cal.x_min + cal.x_max), 0.5 * cal.y_max});
         dx_ = dy_ = p;
+        // The remap grid is bounded by the frame: the region analysed at its mean pixel size holds at most
+        // four times the frame's pixels (else the map is near-singular somewhere).
+        const double cells = ((cal.x_max - cal.x_min) / p + 1) * (cal.y_max / p + 1);
+        if (!(cells <= 4.0 * frame.area()))
+            throw Error(cal.source + ": the region analysed would rectify to " + config::format_real(cells) +
+                        " px at the pixel size " + config::format_real(p) +
+                        " m of its centre, more than four times the " + std::to_string(frame.width) + " x " +
+                        std::to_string(frame.height) + " frame; check the calibration points and roi");
         cols_ = static_cast<int>(std::floor((cal.x_max - cal.x_min) / p)) + 1;
         rows_ = static_cast<int>(std::floor(cal.y_max / p)) + 1;
         x0_ = cal.x_min;

@@ -19,17 +19,6 @@ std::string lower(std::string s) {
     return s;
 }
 
-// The last run of digits in a file name, as a number; -1 where there is none.
-long long frame_number(const std::filesystem::path& p) {
-    const std::string stem = p.stem().string();
-    std::size_t end = stem.find_last_of("0123456789");
-    if (end == std::string::npos) return -1;
-    std::size_t begin = end;
-    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1])))
-        --begin;
-    return std::stoll(stem.substr(begin, end - begin + 1));
-}
-
 std::string fourcc_text(double v) {
     const auto code = static_cast<std::uint32_t>(v);
     std::string s;
@@ -40,7 +29,24 @@ std::string fourcc_text(double v) {
     return s;
 }
 
+std::string size_text(cv::Size s) {
+    return std::to_string(s.width) + " x " + std::to_string(s.height);
+}
+
+constexpr std::size_t max_notes = 20;
+
 } // namespace
+
+long long frame_number(const std::filesystem::path& p) {
+    const std::string stem = p.stem().string();
+    std::size_t end = stem.find_last_of("0123456789");
+    if (end == std::string::npos) return -1;
+    std::size_t begin = end;
+    while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1])))
+        --begin;
+    if (end - begin + 1 > 15) return -1; // not a frame number (a hash or a date run into one)
+    return std::stoll(stem.substr(begin, end - begin + 1));
+}
 
 std::vector<std::filesystem::path> numbered_images(const std::filesystem::path& folder) {
     std::vector<std::filesystem::path> out;
@@ -71,6 +77,20 @@ VideoSource::VideoSource(const std::filesystem::path& path, double fps_override)
             throw Error("image folder '" + path.string() +
                         "' has no frame rate; set video.fps in the calibration file (e.g. 500)");
         fps_ = fps_override;
+        for (const auto& image : images_) {
+            numbers_.push_back(frame_number(image));
+            if (numbers_.back() < 0)
+                throw Error(
+                    "image '" + image.string() +
+                    "' has no frame number in its name; expected numbered frames (e.g. frame_0001.png) "
+                    "only in image folder '" +
+                    path.string() + "'");
+            if (numbers_.size() > 1 && numbers_.back() == numbers_[numbers_.size() - 2])
+                throw Error("image folder '" + path.string() + "': images '" +
+                            images_[numbers_.size() - 2].filename().string() + "' and '" +
+                            image.filename().string() + "' have the same frame number " +
+                            std::to_string(numbers_.back()) + "; expected one image per frame number");
+        }
         expected_ = static_cast<std::int64_t>(images_.size());
         first_ = cv::imread(images_.front().string(), cv::IMREAD_COLOR);
         if (first_.empty())
@@ -87,10 +107,15 @@ VideoSource::VideoSource(const std::filesystem::path& path, double fps_override)
                         "(expected MP4/H.264, AVI/MJPEG or an image folder)");
         codec_ = fourcc_text(capture_.get(cv::CAP_PROP_FOURCC));
         expected_ = static_cast<std::int64_t>(std::max(0.0, capture_.get(cv::CAP_PROP_FRAME_COUNT)));
-        fps_ = fps_override > 0 ? fps_override : capture_.get(cv::CAP_PROP_FPS);
+        container_fps_ = capture_.get(cv::CAP_PROP_FPS);
+        fps_ = fps_override > 0 ? fps_override : container_fps_;
         if (!capture_.read(first_) || first_.empty())
             throw Error("video '" + path.string() + "' (codec '" + codec_ +
                         "'): frame 0 cannot be decoded; unknown codec or a damaged file");
+        decoded_ = 1;
+        first_msec_ = last_msec_ = capture_.get(cv::CAP_PROP_POS_MSEC);
+        // Timestamps are used from the second frame on, if they increase there.
+        use_timestamps_ = container_fps_ > 0 && std::isfinite(container_fps_) && std::isfinite(first_msec_);
         if (!(fps_ > 0 && std::isfinite(fps_)))
             throw Error("video '" + path.string() +
                         "' announces no frame rate; set video.fps in the calibration file");
@@ -99,31 +124,107 @@ VideoSource::VideoSource(const std::filesystem::path& path, double fps_override)
     size_ = first_.size();
 }
 
+void VideoSource::problem(const std::string& what, bool skipped_frame, std::int64_t missing) {
+    if (skipped_frame)
+        ++counts_.skipped;
+    else
+        ++counts_.gaps, counts_.missing += missing;
+    const std::string where = (is_folder_ ? "image folder '" : "video '") + path_.string() + "': ";
+    if (strict_)
+        throw Error(where + what +
+                    "; --strict refuses skipped frames and gaps (run without it to skip and "
+                    "count them)");
+    if (notes_.size() < max_notes) notes_.push_back(where + what);
+}
+
+// The next decodable video frame and its position; false at the end of the stream.
+bool VideoSource::read_video(cv::Mat& frame, std::int64_t& position) {
+    // A failed read before the announced length may be one damaged frame: try on, up to a few frames.
+    // Failures are counted as skipped frames only when a frame decodes after them (else: the end, or a
+    // truncation).
+    int failures = 0;
+    for (;;) {
+        if (capture_.read(frame) && !frame.empty()) break;
+        ++decoded_;
+        ++failures;
+        if (failures > 8 || !(expected_ > 0 && decoded_ < expected_ - 1)) return false;
+    }
+    for (int k = 1; k <= failures; ++k)
+        problem("frame " + std::to_string(index_ + k) + " cannot be decoded (skipped)", true);
+    ++decoded_;
+    position = index_ + 1 + (failures > 0 ? failures : 0);
+    const double msec = capture_.get(cv::CAP_PROP_POS_MSEC);
+    if (use_timestamps_ && counts_.read == 1 && !(msec > last_msec_)) use_timestamps_ = false; // none given
+    if (use_timestamps_ && std::isfinite(msec) && msec > last_msec_) {
+        const double periods = (msec - last_msec_) * 1e-3 * container_fps_;
+        const auto at = static_cast<std::int64_t>(std::llround((msec - first_msec_) * 1e-3 * container_fps_));
+        position = std::max(index_ + 1, at);
+        if (periods > 1.5 && failures == 0) {
+            std::ostringstream m;
+            m << "a gap of " << periods << " frame periods before frame " << position << " (timestamp "
+              << msec * 1e-3 << " s, the previous frame at " << last_msec_ * 1e-3 << " s)";
+            problem(m.str(), false, std::max<std::int64_t>(0, position - index_ - 1));
+        }
+        last_msec_ = msec;
+    }
+    return true;
+}
+
 bool VideoSource::read(cv::Mat& frame) {
     if (ended_) return false;
-    const std::int64_t next = index_ + 1;
-    bool ok = false;
-    if (next == 0) {
-        frame = first_;
-        first_ = cv::Mat();
-        ok = true;
-    } else if (is_folder_) {
-        if (next < static_cast<std::int64_t>(images_.size())) {
-            frame = cv::imread(images_[static_cast<std::size_t>(next)].string(), cv::IMREAD_COLOR);
-            ok = !frame.empty();
+    for (;;) {
+        std::int64_t position = index_ + 1;
+        bool ok = false;
+        std::string name; // the frame, for messages
+        if (index_ < 0) {
+            frame = first_;
+            first_ = cv::Mat();
+            position = 0;
+            ok = true;
+        } else if (is_folder_) {
+            if (next_image_ < images_.size()) {
+                const std::size_t i = next_image_++;
+                position = numbers_[i] - numbers_.front();
+                name =
+                    "image '" + images_[i].filename().string() + "' (frame " + std::to_string(position) + ")";
+                const long long step = numbers_[i] - numbers_[i - 1];
+                if (step > 1)
+                    problem(std::to_string(step - 1) + " frame(s) missing before " + name + " (numbers " +
+                                std::to_string(numbers_[i - 1]) + " to " + std::to_string(numbers_[i]) + ")",
+                            false, step - 1);
+                frame = cv::imread(images_[i].string(), cv::IMREAD_COLOR);
+                if (frame.empty()) {
+                    problem(name + " cannot be decoded (skipped)", true);
+                    continue;
+                }
+                ok = true;
+            }
+        } else {
+            ok = read_video(frame, position);
+            name = "frame " + std::to_string(position);
         }
-    } else {
-        ok = capture_.read(frame) && !frame.empty();
+        if (!ok) {
+            ended_ = true;
+            // Containers estimate their length from duration * rate: allow one frame of slack.
+            truncated_ = !is_folder_ && expected_ > 0 && decoded_ < expected_ - 1;
+            if (truncated_ && strict_)
+                throw Error("video '" + path_.string() + "' is truncated: the container announces " +
+                            std::to_string(expected_) + " frames but frame " + std::to_string(decoded_) +
+                            " cannot be decoded; --strict refuses a clip that ends early");
+            return false;
+        }
+        if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
+        if (frame.size() != size_) {
+            problem(name + " is " + size_text(frame.size()) + " px, the clip's first frame " +
+                        size_text(size_) + " px (skipped)",
+                    true);
+            index_ = std::max(index_, position); // its slot on the frame grid is taken
+            continue;
+        }
+        index_ = position;
+        ++counts_.read;
+        return true;
     }
-    if (ok && frame.size() != size_) ok = false;
-    if (!ok) {
-        ended_ = true;
-        // Containers estimate their length from duration * rate: allow one frame of slack.
-        truncated_ = expected_ > 0 && next < expected_ - 1;
-        return false;
-    }
-    index_ = next;
-    return true;
 }
 
 PrefetchingReader::PrefetchingReader(VideoSource& source, std::size_t depth)
@@ -187,8 +288,9 @@ void PrefetchingReader::recycle(cv::Mat&& frame) {
 }
 
 std::string content_hash(const std::filesystem::path& path) {
-    const std::vector<std::filesystem::path> files =
-        std::filesystem::is_directory(path) ? numbered_images(path) : std::vector<std::filesystem::path>{path};
+    const std::vector<std::filesystem::path> files = std::filesystem::is_directory(path)
+                                                         ? numbered_images(path)
+                                                         : std::vector<std::filesystem::path>{path};
     std::uintmax_t bytes = 0;
     for (const auto& f : files)
         bytes += std::filesystem::file_size(f);

@@ -1,4 +1,4 @@
-granval_unit_test(test_vision test_calibration.cpp test_segmentation.cpp test_front_release.cpp test_render_extract.cpp
+granval_unit_test(test_vision test_calibration.cpp test_footage_integrity.cpp test_segmentation.cpp test_front_release.cpp test_render_extract.cpp
   test_learned_segmentation.cpp)
 target_link_libraries(test_vision PRIVATE granval::vision)
 target_compile_definitions(test_vision PRIVATE GRANVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

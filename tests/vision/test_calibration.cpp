@@ -163,3 +163,53 @@ TEST(Calibration, LensFromChessboardImages) {
     const std::string e = error_of([&] { lens_from_chessboards({images[0], images[1]}, {9, 6}, 0.01); });
     EXPECT_NE(e.find("at least 3"), std::string::npos) << e;
 }
+
+namespace {
+
+// A homography CAL from four image/tank pairs over a 0.3 x 0.1 m region analysed.
+std::string homography_cal(const std::string& image, const std::string& tank) {
+    return "[calibration]\nmethod = \"homography\"\n[homography]\nimage = " + image + "\ntank = " + tank +
+           "\n[roi]\nx_min = 0.0\nx_max = 0.3\ny_max = 0.1\n[tank]\ngate_x = 0.06\n";
+}
+
+constexpr const char* kSquareImage = "[[100, 400], [500, 400], [500, 100], [100, 100]]";
+
+} // namespace
+
+TEST(Calibration, AnOrientedHomographyIsAccepted) {
+    EXPECT_NO_THROW(parse_calibration(
+        homography_cal(kSquareImage, "[[0, 0], [0.3, 0], [0.3, 0.1], [0, 0.1]]"), "cal.toml"));
+    // Mild perspective: still one orientation, no horizon in the region.
+    EXPECT_NO_THROW(parse_calibration(homography_cal("[[100, 400], [500, 410], [480, 110], [110, 100]]",
+                                                     "[[0, 0], [0.3, 0], [0.3, 0.1], [0, 0.1]]"),
+                                      "cal.toml"));
+}
+
+TEST(Calibration, AFoldedHomographyIsRefusedAtLoad) {
+    // Bow-tie: the last two tank points swapped.
+    const std::string e = error_of([&] {
+        parse_calibration(homography_cal(kSquareImage, "[[0, 0], [0.3, 0], [0, 0.1], [0.3, 0.1]]"),
+                          "cal.toml");
+    });
+    EXPECT_NE(e.find("cal.toml"), std::string::npos) << e;
+    EXPECT_NE(e.find("folds"), std::string::npos) << e;
+    EXPECT_NE(e.find("horizon"), std::string::npos) << e;
+}
+
+TEST(Calibration, AMirroredHomographyIsRefusedAtLoad) {
+    // Tank x runs to the left while y runs up: orientation-reversing, no fold.
+    const std::string e = error_of([&] {
+        parse_calibration(homography_cal(kSquareImage, "[[0.3, 0], [0, 0], [0, 0.1], [0.3, 0.1]]"),
+                          "cal.toml");
+    });
+    EXPECT_NE(e.find("reverses orientation"), std::string::npos) << e;
+}
+
+TEST(Calibration, AHorizonInsideTheRegionIsRefused) {
+    // A map whose horizon (the line sent to infinity) is the tank line x = 0.2, inside the region analysed:
+    // tank -> image g = [[1, 0, 0], [0, -1, 0], [-5, 0, 1]], image -> tank its inverse.
+    const cv::Matx33d g(1, 0, 0, 0, -1, 0, -5, 0, 1);
+    const std::string e = error_of([&] { check_map_orientation(g.inv(), 0.0, 0.3, 0.1, "cal.toml"); });
+    EXPECT_NE(e.find("horizon"), std::string::npos) << e;
+    EXPECT_NO_THROW(check_map_orientation(g.inv(), 0.0, 0.15, 0.1, "cal.toml"));
+}

@@ -9,6 +9,7 @@
 #include "granval/core/schema.hpp"
 
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <string>
@@ -60,7 +61,9 @@ public:
     double grain_diameter = 0.0; ///< m, bead diameter (tank.grain_diameter); 0: not given
     double column_height = 0.0;  ///< m, height of the standing column in the first frame; 0: unknown
     double fps = 0.0;            ///< frames per second; 0: from the video file
-    bool synthetic = false;      ///< rendered by granval render, not filmed (video.synthetic)
+    cv::Size frame_size;    ///< px, the frames the calibration was made on (video.frame_width/height); 0: not
+                            ///< recorded
+    bool synthetic = false; ///< rendered by granval render, not filmed (video.synthetic)
     std::vector<cv::Rect> masks; ///< image px: ignored regions (timestamps, labels)
     ExtractionSettings settings;
 
@@ -81,7 +84,17 @@ public:
     /// Throws granval::Error naming `source` when the region analysed maps outside a frame of this size,
     /// or the map is degenerate (folds, zero or wildly varying pixel size).
     void check_against_frame(cv::Size frame) const;
+    /// Throws granval::Error naming `where`, both sizes and the file when the clip's frames are not the size
+    /// the calibration was made for; warns when the file does not record one (older CAL files).
+    void check_frame_size(cv::Size frame, const std::string& where,
+                          const std::function<void(const std::string&)>& warn) const;
 };
+
+/// Throws granval::Error naming `where` when the image->tank map folds or reverses orientation over the
+/// region analysed: the image->tank Jacobian determinant (image u right, v up) must be positive throughout
+/// and the map's horizon (where the homogeneous weight vanishes) must lie outside the region.
+void check_map_orientation(const cv::Matx33d& image_to_tank, double x_min, double x_max, double y_max,
+                           const std::string& where);
 
 /// Reads and checks CAL.toml (unknown keys, types, ranges, degenerate point sets: errors naming the file).
 Calibration load_calibration(const std::filesystem::path& path,

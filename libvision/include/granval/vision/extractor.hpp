@@ -26,12 +26,18 @@ struct ExtractOptions {
     /// calibration gives it, else detected. detect_t0 forces the detection ("--t0 auto").
     std::optional<double> t0;
     bool detect_t0 = false;
+    /// Any skipped frame, gap in the frame grid or truncation is an error (the default skips and counts).
+    bool strict = false;
     std::function<void(const std::string&)> warn = [](const std::string&) {};
 };
 
 struct ExtractResult {
     ProfileSeries series;
-    std::int64_t frames_read = 0;
+    std::int64_t frames_read = 0;    ///< good frames measured
+    std::int64_t frames_skipped = 0; ///< undecodable or of another size
+    std::int64_t gaps = 0;           ///< steps of more than 1.5 frame periods in the frame grid
+    std::int64_t frames_missing = 0; ///< frame periods inside those gaps
+    std::int64_t last_frame = 0;     ///< position of the last frame on the frame grid (t = last / fps)
     bool truncated = false;
     bool release_detected = false;
     bool release_before_clip = false; ///< the pile had left the column in the first frame

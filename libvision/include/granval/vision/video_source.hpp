@@ -1,8 +1,15 @@
 #pragma once
 // Frames of a clip, one at a time (never the whole clip in memory): MP4/H.264, AVI/MJPEG and anything else
-// OpenCV's FFmpeg backend decodes, or a folder of numbered images. Frame times come from the frame rate
-// (t = index / fps). A file that ends before its header's frame count is reported as truncated, with the
-// last good frame, so the caller keeps what it extracted.
+// OpenCV's FFmpeg backend decodes, or a folder of numbered images. Every frame has a position on the clip's
+// frame grid, so that t = position / fps:
+//   - image folders: the frame number in the file name minus the first one (a missing image leaves a gap in
+//     t, not a shift; two files with one number are refused);
+//   - video files: the container's timestamp (CAP_PROP_POS_MSEC after each read) in frame periods of the
+//     container's rate, where the backend gives increasing timestamps; else the count of frames read.
+// A step of more than 1.5 frame periods is a gap (counted). A frame that cannot be decoded, or has another
+// size than the first, is skipped and counted, and reading goes on to the end of the clip; the first frame
+// must decode. In strict mode any skipped frame, gap or truncation throws instead. A file that ends before
+// its header's frame count is reported as truncated, with the last good frame.
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -17,34 +24,60 @@
 
 namespace granval::vision {
 
+/// What reading a clip met: frames returned, frames skipped (undecodable or of another size), gaps in the
+/// frame grid and the frames missing in them.
+struct FrameCounts {
+    std::int64_t read = 0, skipped = 0, gaps = 0, missing = 0;
+};
+
 class VideoSource {
 public:
     /// Opens a video file or an image folder; fps_override > 0 replaces the file's rate (needed for
     /// folders). Throws granval::Error naming the path when it is missing, not decodable, or has no frames.
     explicit VideoSource(const std::filesystem::path& path, double fps_override = 0.0);
 
-    /// Reads the next frame (BGR, 8 bit). False at the end of the clip (or where it is truncated).
+    /// Reads the next good frame (BGR, 8 bit), skipping and counting bad ones. False at the end of the clip
+    /// (or where it is truncated).
     bool read(cv::Mat& frame);
+    /// Strict: a skipped frame, a gap or a truncation throws granval::Error naming the frame.
+    void set_strict(bool strict) { strict_ = strict; }
+    [[nodiscard]] const FrameCounts& counts() const { return counts_; }
+    /// The first problems met (skipped frames, gaps), one line each, at most a few dozen.
+    [[nodiscard]] const std::vector<std::string>& notes() const { return notes_; }
+    /// Whether video frames are placed by the container's timestamps (false: by count; folders: numbers).
+    [[nodiscard]] bool timestamps_used() const { return use_timestamps_; }
 
     [[nodiscard]] double fps() const { return fps_; }
     [[nodiscard]] cv::Size frame_size() const { return size_; }
     /// Frames announced by the container (0 when unknown).
     [[nodiscard]] std::int64_t expected_frames() const { return expected_; }
-    /// Index of the frame returned by the last successful read (-1 before the first).
+    /// Position on the frame grid of the frame returned by the last successful read (-1 before the first).
     [[nodiscard]] std::int64_t index() const { return index_; }
     [[nodiscard]] double time_of(std::int64_t frame_index) const {
         return static_cast<double>(frame_index) / fps_;
     }
     /// After read() returned false: whether the clip stopped short of its announced length.
     [[nodiscard]] bool truncated() const { return truncated_; }
+    /// Position of the last frame once read() returned false.
+    [[nodiscard]] std::int64_t last_index() const { return index_; }
     /// FourCC of the codec as text ("MJPG", "avc1", "image folder").
     [[nodiscard]] const std::string& codec() const { return codec_; }
     [[nodiscard]] const std::filesystem::path& path() const { return path_; }
 
 private:
+    void problem(const std::string& what, bool skipped_frame, std::int64_t missing = 0);
+    bool read_video(cv::Mat& frame, std::int64_t& position);
     std::filesystem::path path_;
     cv::VideoCapture capture_;
     std::vector<std::filesystem::path> images_;
+    std::vector<long long> numbers_; // frame number of each image
+    std::size_t next_image_ = 1;     // image read next (0 is read at open)
+    bool use_timestamps_ = false;
+    double container_fps_ = 0.0, first_msec_ = 0.0, last_msec_ = 0.0;
+    std::int64_t decoded_ = 0; // video frames decoded so far (good or not)
+    bool strict_ = false;
+    FrameCounts counts_;
+    std::vector<std::string> notes_;
     bool is_folder_ = false;
     double fps_ = 0.0;
     cv::Size size_;
@@ -88,5 +121,8 @@ std::string content_hash(const std::filesystem::path& path);
 /// Numbered images of a folder (png, jpg, jpeg, tif, tiff, bmp) in numeric order of the digits in their
 /// names.
 std::vector<std::filesystem::path> numbered_images(const std::filesystem::path& folder);
+
+/// The frame number of an image file: the last run of digits in its name; -1 where there is none.
+long long frame_number(const std::filesystem::path& image);
 
 } // namespace granval::vision
