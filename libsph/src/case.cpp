@@ -289,7 +289,7 @@ const config::Schema& case_schema() {
                .default_value = std::vector<double>{}});
         s.add({.key = "output.checkpoint_interval", .kind = Kind::Real, .unit = "s (wall clock)",
                .doc = "wall-clock time between checkpoints for --resume (one is also written on interruption)",
-               .default_value = 600.0, .min = 1.0});
+               .default_value = 600.0, .min = 0.01});
         config::add_validation_keys(s, false); // [validation]: read by compare, ignored here
         return s;
     }();

@@ -48,8 +48,10 @@ inline Result run_with_file_limit(const std::string& args, int kib) {
 }
 
 /// Starts granval with `args` (split at spaces, output discarded), waits until `ready` exists and then
-/// `delay_s` more, sends SIGINT and returns the exit code (128 + signal when killed by one).
-inline int run_and_interrupt(const std::string& args, const std::filesystem::path& ready, double delay_s) {
+/// `delay_s` more, sends `sig` (SIGINT unless given) and returns the exit code (128 + signal when killed by
+/// one).
+inline int run_and_interrupt(const std::string& args, const std::filesystem::path& ready, double delay_s,
+                             int sig = SIGINT) {
     std::vector<std::string> words{GRANVAL_EXE};
     std::stringstream ss(args);
     for (std::string w; ss >> w;) words.push_back(w);
@@ -69,7 +71,7 @@ inline int run_and_interrupt(const std::string& args, const std::filesystem::pat
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-    kill(pid, SIGINT);
+    kill(pid, sig);
     waitpid(pid, &status, 0);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }

@@ -9,8 +9,11 @@ granval_unit_test(test_sph
   test_soil_solver.cpp
   test_two_fluid_solver.cpp
   test_pair_loops.cpp
-  test_checkpoint.cpp)
+  test_checkpoint.cpp
+  test_run_loop.cpp)
 target_link_libraries(test_sph PRIVATE granval::sph)
+# The run loop is private to libsph/src; its guards are tested with a stand-in solver.
+target_include_directories(test_sph PRIVATE ${PROJECT_SOURCE_DIR}/libsph/src)
 # Readers of other codes' particle files (granval profile): their own small executable, quick to build.
 granval_unit_test(test_sph_io test_particle_snapshots.cpp)
 target_link_libraries(test_sph_io PRIVATE granval::sph)
