@@ -125,7 +125,12 @@ ProfileSeries read_profile_series(const std::filesystem::path& path) {
     if (h5::exists(g, "confidence")) s.confidence = h5::read_dataset<double>(g, "confidence");
     s.source = required_string("source");
     s.gate_x = required_double("gate_x");
-    s.flow_direction = static_cast<int>(required_double("flow_direction"));
+    // Checked before the conversion: a NaN or huge value has no int (undefined behaviour).
+    const double flow_direction = required_double("flow_direction");
+    if (flow_direction != 1.0 && flow_direction != -1.0)
+        throw Error(where + ": attribute 'flow_direction' is " + format_real(flow_direction) +
+                    ", expected +1 or -1");
+    s.flow_direction = static_cast<int>(flow_direction);
     s.t0 = required_double("t0");
     s.column_height = h5::read_attribute_double(g, "column_height").value_or(s.column_height);
     s.column_length = h5::read_attribute_double(g, "column_length").value_or(s.column_length);
