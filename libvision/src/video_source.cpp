@@ -206,11 +206,12 @@ bool VideoSource::read(cv::Mat& frame) {
         if (!ok) {
             ended_ = true;
             // Containers estimate their length from duration * rate: allow one frame of slack.
-            truncated_ = !is_folder_ && expected_ > 0 && decoded_ < expected_ - 1;
+            // The frame slots covered (index_ + 1) count the gaps too, not the failed reads at the end.
+            truncated_ = !is_folder_ && expected_ > 0 && index_ + 1 < expected_ - 1;
             if (truncated_ && strict_)
                 throw Error("video '" + path_.string() + "' is truncated: the container announces " +
-                            std::to_string(expected_) + " frames but frame " + std::to_string(decoded_) +
-                            " cannot be decoded; --strict refuses a clip that ends early");
+                            std::to_string(expected_) + " frames but the stream ends after frame " +
+                            std::to_string(index_) + "; --strict refuses a clip that ends early");
             return false;
         }
         if (frame.channels() == 1) cv::cvtColor(frame, frame, cv::COLOR_GRAY2BGR);
