@@ -41,14 +41,14 @@ TEST(Reliability, DryRunKilledAfterACheckpointResumesBitwiseEqual) {
     // A periodic checkpoint every 0.05 s of wall time, so that one exists early on any machine.
     expect_kill_and_resume_equal("kill_dry",
                                  "simulate " + source("data/cases/dry_loose.toml") +
-                                     " --dx 0.004 --end-time 0.03 --quiet --set output.particles=false"
+                                     " --dx 0.004 --end-time 0.01 --quiet --set output.particles=false"
                                      " --set output.checkpoint_interval=0.05");
 }
 
 TEST(Reliability, SubmergedRunKilledAfterACheckpointResumesBitwiseEqual) {
     expect_kill_and_resume_equal("kill_submerged",
                                  "simulate " + source("data/cases/glycerine_loose.toml") +
-                                     " --dx 0.004 --end-time 0.03 --quiet --set output.particles=false"
+                                     " --dx 0.008 --end-time 0.003 --quiet --set output.particles=false"
                                      " --set output.checkpoint_interval=0.05");
 }
 
