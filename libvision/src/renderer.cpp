@@ -559,7 +559,8 @@ RenderResult render_footage(const ProfileSeries& series, const RenderOptions& o,
         << (beads ? "\ngrain_diameter = " + format_real(bead_d) + "\ncolumn_height = " +
                         format_real(std::isfinite(series.column_height) ? series.column_height : h_max)
                   : std::string())
-        << "\n\n[video]\nfps = " << format_real(o.fps) << "\nsynthetic = true"
+        << "\n\n[video]\nfps = " << format_real(o.fps) << "\nframe_width = " << o.width
+        << "\nframe_height = " << o.height << "\nsynthetic = true"
         << "\n\n[front]\nmin_height = " << format_real(front_min_height) << "\n";
     if (beads) cal << "\n[segmentation]\nmethod = \"gmm\"\nbackground_frames = 2\n";
     if (o.timestamp)
