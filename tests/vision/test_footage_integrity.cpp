@@ -158,10 +158,11 @@ TEST(FootageIntegrity, AnUndecodableFirstFrameIsAnError) {
 TEST(FootageIntegrity, TheCalibratedFrameSizeIsEnforced) {
     const fs::path dir = scratch("frame_size");
     const RenderResult r = png_clip(dir);
-    // A CAL without the key: accepted, with a warning.
-    const Extraction old = extract(r);
+    // A CAL without the keys (0 = not recorded, as in files written before them): accepted, with a warning.
+    const Extraction old = extract(r, false, {"video.frame_width=0", "video.frame_height=0"});
     EXPECT_TRUE(any_contains(old.warnings, "does not record the frame size")) << old.warnings.size();
-    // The right size: no warning about it.
+    // The size the renderer records, and the same given explicitly: no warning about it.
+    EXPECT_FALSE(any_contains(extract(r).warnings, "frame size"));
     const Extraction same = extract(r, false, {"video.frame_width=240", "video.frame_height=150"});
     EXPECT_FALSE(any_contains(same.warnings, "frame size"));
     // Another size: refused, naming both.
@@ -170,7 +171,7 @@ TEST(FootageIntegrity, TheCalibratedFrameSizeIsEnforced) {
     });
     EXPECT_NE(e.find("240 x 150 px frames"), std::string::npos) << e;
     EXPECT_NE(e.find("480 x 300 px frames"), std::string::npos) << e;
-    EXPECT_NE(error_of([&] { extract(r, false, {"video.frame_width=480"}); }).find("both"),
+    EXPECT_NE(error_of([&] { extract(r, false, {"video.frame_width=0"}); }).find("both"),
               std::string::npos);
 }
 
