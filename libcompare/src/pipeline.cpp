@@ -5,6 +5,7 @@
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/hash.hpp"
+#include "granval/core/validation_keys.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -26,8 +27,15 @@ std::optional<fs::path> resolved_case_with_validation(const fs::path& simulation
     const fs::path p = simulation.parent_path() / "case.resolved.toml";
     if (!fs::exists(p)) return std::nullopt;
     try {
+        // A resolved case always holds [validation]; a case that set no tolerances has them all nan there
+        // ("not judged"), and is compared without tolerances rather than refused.
         const toml::table t = toml::parse_file(p.string());
-        if (t["validation"].as_table()) return p;
+        const toml::table* v = t["validation"].as_table();
+        if (!v) return std::nullopt;
+        for (const config::JudgedMetric& j : config::judged_metric_definitions()) {
+            const std::optional<double> max = (*v)[std::string(j.key) + "_max"].value<double>();
+            if (max && !std::isnan(*max)) return p;
+        }
     } catch (const toml::parse_error&) {
     }
     return std::nullopt;

@@ -234,6 +234,27 @@ TEST(BadInput, OtherSchemaVersionUnitsAndMissingAttributesAreNamed) {
     EXPECT_FALSE(fs::exists(rq.out / "index.html"));
 }
 
+TEST(Tolerances, AResolvedCaseThatSetNoneIsComparedUnjudged) {
+    // A resolved case writes every tolerance, nan where the case gave none ("not judged"): compare takes the
+    // folder as one without tolerances instead of refusing nan as out of range, and still judges by a case
+    // that gives them.
+    Fixture f("resolved_nan");
+    std::ofstream(f.dir / "case.resolved.toml") << "[case]\nname = \"dambreak\"\n[validation]\n"
+                                                 << "nrmse_h_max = nan\narea_error_max = nan\niou_max = nan\n";
+    ComparisonRequest rq;
+    rq.experiment = f.exp;
+    rq.simulation = f.sim;
+    rq.out = f.dir / "out";
+    const Scores s = run_comparison(rq);
+    ASSERT_NE(s.find("runout_error"), nullptr);
+    EXPECT_FALSE(s.find("runout_error")->pass().has_value()) << "no tolerance: not judged";
+    rq.require_tolerances = true;
+    EXPECT_NE(error_of([&] { run_comparison(rq); }).find("no tolerances"), std::string::npos);
+    std::ofstream(f.dir / "case.resolved.toml") << kTolerances;
+    rq.out = f.dir / "out2";
+    EXPECT_TRUE(run_comparison(rq).find("runout_error")->pass().has_value());
+}
+
 TEST(Docs, CompareMdHoldsTheValidationKeysAsTheSchemaDescribesThem) {
     granval::config::Schema schema;
     add_validation_keys(schema);
