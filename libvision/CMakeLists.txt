@@ -3,6 +3,7 @@
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d ml)
 add_library(granval_vision
   src/calibration.cpp
+  src/calibration_schema.cpp
   src/calibration_check.cpp
   src/video_source.cpp
   src/rectifier.cpp
