@@ -6,30 +6,18 @@
 #include "granval/sph/io/case.hpp"
 #include "granval/sph/base/kernels.hpp"
 #include "granval/sph/solvers/water_solver.hpp"
+#include "resident_memory.hpp"
 
 #include <omp.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 
 namespace {
 
-long resident_kib(const char* key) {
-    std::ifstream in("/proc/self/status");
-    std::string k;
-    long v = 0;
-    while (in >> k) {
-        if (k == key) {
-            in >> v;
-            return v;
-        }
-        std::getline(in, k);
-    }
-    return 0;
-}
+using granval::bench::resident_kib;
 
 template <class Real>
 void run(double particles, int threads, int steps) {

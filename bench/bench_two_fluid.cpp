@@ -9,31 +9,16 @@
 #include "granval/sph/base/kernels.hpp"
 #include "granval/sph/io/case.hpp"
 #include "granval/sph/solvers/two_fluid_solver.hpp"
+#include "resident_memory.hpp"
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <omp.h>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace {
-
-/// Peak resident memory of this process, KiB (VmHWM of /proc/self/status; 0 where unavailable).
-long peak_resident_kib() {
-    std::ifstream in("/proc/self/status");
-    std::string key;
-    while (in >> key) {
-        if (key == "VmHWM:") {
-            long v = 0;
-            in >> v;
-            return v;
-        }
-        std::getline(in, key);
-    }
-    return 0;
-}
 
 template <class Solver>
 std::size_t moving_particles(const Solver& solver) {
@@ -66,9 +51,9 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
         water_walls = solver.water_wall().size();
         substeps = solver.last_substeps();
     }
-    std::printf("peak resident memory %.0f MiB, %.0f bytes per particle\n",
-                static_cast<double>(peak_resident_kib()) / 1024.0,
-                static_cast<double>(peak_resident_kib()) * 1024.0 / n);
+    const double peak_kib = static_cast<double>(granval::bench::resident_kib("VmHWM:"));
+    std::printf("peak resident memory %.0f MiB, %.0f bytes per particle\n", peak_kib / 1024.0,
+                peak_kib * 1024.0 / n);
     std::printf(
         "%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
         "%.3e particle-steps/s, mean dt %.3e s (soil sub-steps %d), %.0f s of wall time per simulated "

@@ -25,6 +25,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace granval::sph {
@@ -34,7 +35,7 @@ template <class Real>
 struct PairwiseDragScratch {
     std::array<std::vector<Real>, 2> water_dv; ///< momentum received by each water particle (per volume)
     std::vector<Real> water_inv_rho;           ///< 1 / rho_j
-    std::vector<Real> water_porosity2;         ///< the water's factor of C_d: phi_l,j^2, or 1 (grains)
+    std::vector<Real> water_porosity2;         ///< phi_l,j^2 (fluid.drag_porosity = water only)
 };
 
 namespace detail {
@@ -45,38 +46,41 @@ struct DragSoilParticle {
     Real x, y, vx, vy;
     Real inv_rho; ///< 1 / rho_k
     Real volume;  ///< V_k
-    Real rate;    ///< dt g phi_l,k^2 / k (grains) or dt g / k (water), so that dt / tau_kj = rate q_j rho~_j
-                  ///< (1/rho_k + 1/rho_j), q_j the water's factor (DragWaterArrays::porosity2)
+    Real rate;    ///< dt g phi_l,k^2 / k (grains), so that dt / tau_kj = rate rho~_j (1/rho_k + 1/rho_j);
+                  ///< dt g / k (water), the pair then multiplying by phi_l,j^2 (DragWaterArrays::porosity2)
 };
 
 /// The water arrays the pairs read.
 template <class Real>
 struct DragWaterArrays {
     const Real *x, *y, *vx, *vy, *inv_rho, *volume, *intrinsic_density;
-    const Real* porosity2; ///< q_j: phi_l,j^2 (fluid.drag_porosity = water), or 1
+    const Real* porosity2; ///< phi_l,j^2 (fluid.drag_porosity = water); nullptr (grains)
 };
 
 /// The pairs of soil particle k with the water candidates of one block (for_each_block in wcsph.hpp: lane l
 /// is candidate start + l, active for first <= l < last): adds -J_kj to dv of each active j and J_kj to lane
 /// l of acc. Series: every dt/tau_kj is known to be <= kRelaxedSeriesBound, so the relaxed fraction is the
 /// library-free series and the block vectorises; otherwise relaxed_fraction() per pair. Inactive lanes
-/// neither read nor write dv: they may belong to another band's water.
-template <bool Series, class Real, class Evaluator, class Lanes>
+/// neither read nor write dv: they may belong to another band's water. WaterPorosity: C_d takes the water
+/// particle's phi_l,j^2 (w.porosity2), the soil particle's porosity being left out of k.rate.
+template <bool Series, bool WaterPorosity, class Real, class Evaluator, class Lanes>
 inline void drag_block(const Evaluator kernel_at, const DragSoilParticle<Real> k,
                        const DragWaterArrays<Real> w, Lanes lanes, std::size_t start, int first, int last,
                        Real* dvx, Real* dvy, Real* acc_x, Real* acc_y) {
     const Real *const wx = w.x + start, *const wy = w.y + start, *const wvx = w.vx + start,
                       *const wvy = w.vy + start;
     const Real *const winv = w.inv_rho + start, *const wvol = w.volume + start,
-                      *const wrt = w.intrinsic_density + start, *const wq = w.porosity2 + start;
+                      *const wrt = w.intrinsic_density + start;
+    [[maybe_unused]] const Real* const wq = WaterPorosity ? w.porosity2 + start : nullptr;
     Real *const dx_out = dvx + start, *const dy_out = dvy + start;
     // check-vectorised: the Series = false instantiation stays scalar (relaxed_fraction() calls libm's expm1)
 #pragma omp simd
     for (int l = 0; l < decltype(lanes)::value; ++l) {
         const Real dx = k.x - wx[l], dy = k.y - wy[l];
         const Real weight = k.volume * wvol[l] * kernel_at.W(std::sqrt(dx * dx + dy * dy));
-        const Real S = k.inv_rho + winv[l];         // 1 / m*
-        const Real x = k.rate * wq[l] * wrt[l] * S; // dt / tau_kj
+        const Real S = k.inv_rho + winv[l]; // 1 / m*
+        Real x = k.rate * wrt[l] * S;       // dt / tau_kj
+        if constexpr (WaterPorosity) x *= wq[l];
         const Real f = Series ? relaxed_fraction_series(x) : relaxed_fraction(x);
         const bool pair = l >= first && l < last && weight > Real(0);
         const Real c = pair ? weight * f / S : Real(0);
@@ -116,16 +120,17 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
     for (auto& dv : scratch.water_dv)
         dv.resize(n);
     scratch.water_inv_rho.resize(n);
-    scratch.water_porosity2.resize(n);
+    const bool grains = water_fraction == nullptr; // the porosity is the soil particle's
+    if (!grains) scratch.water_porosity2.resize(n);
     Real* const dvx = scratch.water_dv[0].data();
     Real* const dvy = scratch.water_dv[1].data();
     Real* const inv_rho = scratch.water_inv_rho.data();
-    Real* const q = scratch.water_porosity2.data();
-    const bool grains = water_fraction == nullptr; // the porosity is the soil particle's
+    Real* const q = grains ? nullptr : scratch.water_porosity2.data();
     const detail::DragWaterArrays<Real> warr{
         water.x[0].data(), water.x[1].data(), water.v[0].data(),       water.v[1].data(),
         inv_rho,           water_volume,      water_intrinsic_density, q};
-    // Bounds of q_j rho~_j and 1/rho_j over the reachable water, for the per-particle bound of dt/tau_kj.
+    // Bounds of (phi_l,j^2) rho~_j and 1/rho_j over the reachable water, for the per-particle bound of
+    // dt/tau_kj.
     Real max_intrinsic = 0, max_inv_rho = 0;
     const auto kernel_at = kernel.evaluator();                                        // once, not per block
     const Real rate_per_porosity2 = dt * drag.coefficient(Real(1), Real(1), gravity); // dt g / k
@@ -136,8 +141,12 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
             dvx[j] = 0;
             dvy[j] = 0;
             inv_rho[j] = Real(1) / water.rho[j];
-            q[j] = grains ? Real(1) : water_fraction[j] * water_fraction[j];
-            max_intrinsic = std::max(max_intrinsic, q[j] * water_intrinsic_density[j]);
+            Real intrinsic = water_intrinsic_density[j];
+            if (!grains) {
+                q[j] = water_fraction[j] * water_fraction[j];
+                intrinsic *= q[j];
+            }
+            max_intrinsic = std::max(max_intrinsic, intrinsic);
             max_inv_rho = std::max(max_inv_rho, inv_rho[j]);
         }
         for (std::int64_t colour = 0; colour < 2; ++colour) {
@@ -164,12 +173,18 @@ void exchange_pairwise_drag(const Kernel& kernel, const DarcyDrag<Real>& drag, R
                     water_cells.for_each_range({{sk.x, sk.y}}, [&](std::size_t b, std::size_t e) {
                         detail::for_each_block<Real>(
                             b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                                auto pairs = [&](auto in_series, auto water_porosity) {
+                                    detail::drag_block<decltype(in_series)::value,
+                                                       decltype(water_porosity)::value>(
+                                        kernel_at, sk, warr, lanes, start, first, last, dvx, dvy, acc_x,
+                                        acc_y);
+                                };
+                                const std::true_type yes;
+                                const std::false_type no;
                                 if (series)
-                                    detail::drag_block<true>(kernel_at, sk, warr, lanes, start, first, last,
-                                                             dvx, dvy, acc_x, acc_y);
+                                    grains ? pairs(yes, no) : pairs(yes, yes);
                                 else
-                                    detail::drag_block<false>(kernel_at, sk, warr, lanes, start, first, last,
-                                                              dvx, dvy, acc_x, acc_y);
+                                    grains ? pairs(no, no) : pairs(no, yes);
                             });
                     });
                     Real Jx = 0, Jy = 0;
