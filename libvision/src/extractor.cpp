@@ -277,17 +277,19 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
         opt.warn(where + ": the clip starts after the release; " + t0_method +
                  "; give --t0 SECONDS if the release time is known");
     }
+    // A detected release, its frames mapped onto the clip's frame grid (gaps included).
+    auto adopt = [&](const auto& r, const std::string& how) {
+        res.release = r;
+        res.release.t0 = video_time(r.t0);
+        res.release.first_changed = grid_frame(r.first_changed);
+        res.release_detected = true;
+        t0 = res.release.t0;
+        t0_method = "detected: " + how + std::to_string(res.release.first_changed);
+    };
     if (!std::isfinite(t0) && !res.escaped.empty()) {
         // Learned segmentation: the release is when grains leave the column under the lifting plate.
-        if (const auto r = release_from_escape(res.escaped, src.fps(), 0.1)) {
-            res.release = *r;
-            res.release.t0 = video_time(r->t0);
-            res.release.first_changed = grid_frame(r->first_changed);
-            res.release_detected = true;
-            t0 = res.release.t0;
-            t0_method = "detected: grains leave the column past the gate, first frame " +
-                        std::to_string(res.release.first_changed);
-        }
+        if (const auto r = release_from_escape(res.escaped, src.fps(), 0.1))
+            adopt(*r, "grains leave the column past the gate, first frame ");
     }
     if (!std::isfinite(t0)) {
         const auto r = detect_release(res.change, set.background_frames, src.fps(), set);
@@ -305,13 +307,7 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
                    "--t0 SECONDS (negative: before the first frame) or release.t0";
             throw Error(msg.str());
         }
-        res.release = *r;
-        res.release.t0 = video_time(r->t0);
-        res.release.first_changed = grid_frame(r->first_changed);
-        res.release_detected = true;
-        t0 = res.release.t0;
-        t0_method = "detected: change in the gate band, first changed frame " +
-                    std::to_string(res.release.first_changed);
+        adopt(*r, "change in the gate band, first changed frame ");
     }
     // A pile that moved while its front never passed the gate flowed against tank.flow_direction.
     if (out.nt() >= 2 && !runout.empty()) {
