@@ -28,7 +28,7 @@ void run(double particles, int threads, int steps) {
                              "column_height = 0.1143\n[sph]\ndx = " + config::format_real(dx) + "\n[time]\nend = 1.0\n";
     const sph::CaseSpec spec = sph::resolve_case(config::parse(sph::case_schema(), toml, "bench"));
     omp_set_num_threads(threads);
-    sph::WaterSolver<2, Real, sph::WendlandC2<2, Real>> solver(spec);
+    sph::WaterSolver<2, Real, sph::WendlandC2<2, Real>> solver(solver_inputs(spec));
     solver.initialise();
     for (int i = 0; i < 5; ++i) solver.step(Real(1)); // warm-up
     const long rss_short = resident_kib("VmRSS:");

@@ -31,7 +31,7 @@ std::size_t moving_particles(const Solver& solver) {
 template <class Solver>
 void run(const granval::sph::CaseSpec& spec, int steps) {
     using Real = decltype(std::declval<Solver&>().step(1.0f));
-    Solver solver(spec);
+    Solver solver(solver_inputs(spec));
     solver.initialise();
     solver.release();
     for (int i = 0; i < 20; ++i)

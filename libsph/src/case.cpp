@@ -529,12 +529,6 @@ CaseSpec resolve_case(const config::Config& c) {
     return s;
 }
 
-double floor_friction_coefficient(const SoilSpec& s) {
-    if (!s.floor_friction) return 0.0;
-    if (s.basal_friction > 0.0) return std::tan(radians(s.basal_friction));
-    return s.wall_condition == WallCondition::FreeSlip ? 0.0 : std::tan(radians(s.friction_angle));
-}
-
 RunEstimate estimate_run(const CaseSpec& s) {
     RunEstimate e;
     const double h = s.smoothing_ratio * s.dx;

@@ -14,7 +14,7 @@ class SoilRunner {
 
 public:
     SoilRunner(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt)
-        : cfg_(cfg), spec_(spec), opt_(opt), solver_(spec), profiles_(spec) {
+        : cfg_(cfg), spec_(spec), opt_(opt), solver_(solver_inputs(spec)), profiles_(spec) {
         diagnostics_.columns = {"step",      "t",       "dt",         "kinetic_energy",
                                 "max_speed", "front_x", "max_height", "profile_change"};
         if constexpr (kTwoFluid) {

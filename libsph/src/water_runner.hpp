@@ -8,7 +8,7 @@ template <int Dim, class Real, class Kernel>
 class Runner {
 public:
     Runner(const config::Config& cfg, const CaseSpec& spec, const RunOptions& opt)
-        : cfg_(cfg), spec_(spec), opt_(opt), solver_(spec), profiles_(spec) {
+        : cfg_(cfg), spec_(spec), opt_(opt), solver_(solver_inputs(spec)), profiles_(spec) {
         diagnostics_.columns = {"step", "t", "dt", "kinetic_energy", "max_speed", "front_x", "wall_time"};
         probes_.columns = {"t"};
         for (std::size_t k = 0; k + 1 < spec.probes.size(); k += 2)

@@ -1,6 +1,7 @@
 // The assembled dry-soil solver (soil_solver.hpp) on small states with known answers, and the soil case keys.
 #include "granval/core/error.hpp"
 #include "granval/sph/base/kernels.hpp"
+#include "granval/sph/io/case.hpp"
 #include "granval/sph/solvers/soil_solver.hpp"
 
 #include <algorithm>
@@ -37,7 +38,7 @@ using Solver = SoilSolver<2, double, CubicSpline<2, double>>;
 std::pair<double, double> extent_after(double t_end, const std::vector<std::string>& sets) {
     std::vector<std::string> all{"soil.youngs_modulus=1e6"};
     all.insert(all.end(), sets.begin(), sets.end());
-    Solver solver(soil_case(all));
+    Solver solver(solver_inputs(soil_case(all)));
     solver.initialise();
     solver.release();
     while (solver.time() < t_end)
@@ -53,7 +54,7 @@ std::pair<double, double> extent_after(double t_end, const std::vector<std::stri
 
 TEST(SoilSolver, GeostaticColumnBehindClosedGateStaysAtRest) {
     // E lowered (morphology is insensitive to it, Wang et al. 2017 Sec. IV) so 0.05 s takes few steps.
-    Solver solver(soil_case({"soil.youngs_modulus=1e6"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6"})));
     solver.initialise();
     ASSERT_TRUE(solver.gate_in_place());
     while (solver.time() < 0.05) solver.step(0.05 - solver.time());
@@ -74,7 +75,7 @@ TEST(SoilSolver, GeostaticColumnBehindClosedGateStaysAtRest) {
 }
 
 TEST(SoilSolver, ReleasedColumnFlowsOutAndKeepsItsMass) {
-    Solver solver(soil_case({"soil.youngs_modulus=1e6"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6"})));
     solver.initialise();
     solver.release();
     EXPECT_FALSE(solver.gate_in_place());
@@ -95,7 +96,7 @@ TEST(SoilSolver, FreePairConservesMomentum) {
     // Two soil particles far from every wall, different stresses and an approaching velocity, no gravity:
     // the pair forces (stress, artificial viscosity, artificial stress) must be equal and opposite.
     auto spec = soil_case({"gravity.g=0"});
-    Solver solver(spec);
+    Solver solver(solver_inputs(spec));
     solver.initialise();
     auto& s = solver.soil();
     auto& st = solver.state();
@@ -161,7 +162,7 @@ TEST(SoilCase, BadInputNamesTheKey) {
 }
 
 TEST(SoilSolver, LiftedGateRisesAndLeaves) {
-    Solver solver(soil_case({"soil.youngs_modulus=1e6", "gate.removal=lifted", "gate.lift_speed=1.0"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6", "gate.removal=lifted", "gate.lift_speed=1.0"})));
     solver.initialise();
     solver.release();
     while (solver.time() < 0.02) solver.step(0.02 - solver.time());
@@ -176,8 +177,8 @@ TEST(SoilSolver, AFreeSlipLiftedGateLeavesTheColumnTopWhereItWas) {
     // the column up (dry_loose at dx = 5 mm: the top 24 mm higher at 0.08 s, docs/models.md; this smaller
     // column at dx = 4 mm is asked for more than dx by 0.04 s); a smooth gate slides past it.
     auto top_rise = [](const std::string& gate_condition) {
-        Solver solver(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted", "gate.lift_speed=0.8",
-                                 "gate.wall_condition=" + gate_condition}));
+        Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted", "gate.lift_speed=0.8",
+                                 "gate.wall_condition=" + gate_condition})));
         solver.initialise();
         const auto top = [&] {
             return *std::max_element(solver.soil().x[1].begin(), solver.soil().x[1].end());
@@ -224,7 +225,7 @@ TEST(SoilSolver, SideWallFrictionShortensTheDeposit) {
 }
 
 TEST(SoilSolver, RelaxationBehindTheGateEndsAtRestAtTimeZero) {
-    Solver solver(soil_case({"soil.youngs_modulus=1e6"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6"})));
     solver.initialise();
     solver.relax(0.02);
     EXPECT_EQ(solver.time(), 0.0);
@@ -236,7 +237,7 @@ TEST(SoilSolver, RelaxationBehindTheGateEndsAtRestAtTimeZero) {
 }
 
 TEST(SoilSolver, NonFiniteStressIsReportedWithParticleAndPlace) {
-    Solver solver(soil_case({"soil.youngs_modulus=1e6"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6"})));
     solver.initialise();
     EXPECT_TRUE(solver.find_non_finite().empty());
     solver.state().stress[3].xy = std::nan("");
@@ -246,8 +247,8 @@ TEST(SoilSolver, NonFiniteStressIsReportedWithParticleAndPlace) {
 }
 
 TEST(SoilSolver, CriticalStateSolidFractionRelaxesTowardsEquilibrium) {
-    Solver solver(soil_case({"soil.youngs_modulus=1e6", "soil.dilatancy_model=critical_state",
-                             "soil.initial_solid_fraction=0.60", "soil.equilibrium_solid_fraction=0.58"}));
+    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6", "soil.dilatancy_model=critical_state",
+                             "soil.initial_solid_fraction=0.60", "soil.equilibrium_solid_fraction=0.58"})));
     solver.initialise();
     solver.release();
     while (solver.time() < 0.05) solver.step(0.05 - solver.time());
@@ -266,7 +267,7 @@ std::vector<std::pair<double, double>> slide(const std::vector<std::string>& set
     std::vector<std::string> all{"soil.youngs_modulus=1e6", "soil.column_length=0.032",
                                  "soil.column_height=0.004", "gate.present=false"};
     all.insert(all.end(), sets.begin(), sets.end());
-    Solver solver(soil_case(all));
+    Solver solver(solver_inputs(soil_case(all)));
     solver.initialise();
     auto& s = solver.soil();
     std::vector<double> x0;
@@ -357,7 +358,7 @@ TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquati
     };
     const double grains = 2500.0;
     {
-        Solver packing(loose("packing"));
+        Solver packing(solver_inputs(loose("packing")));
         packing.initialise();
         auto& s = packing.soil();
         s.rho[0] = 0.57 * grains; // compacted part of the way
@@ -368,7 +369,7 @@ TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquati
         EXPECT_NEAR(packing.dilatancy_fraction(1), 0.55, 1e-12);
         EXPECT_NEAR(packing.dilatancy_fraction(2), 0.58, 1e-12);
 
-        Solver state(loose("state"));
+        Solver state(solver_inputs(loose("state")));
         state.initialise();
         state.soil().rho[0] = 0.57 * grains;
         state.state().solid_fraction[0] = 0.575;
@@ -376,7 +377,7 @@ TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquati
     }
     // Dry, i.e. drained: the eq8 potential makes the skeleton's volume follow Eq. (8), so where the column
     // shears its packing compacts as the state does.
-    Solver packing(loose("packing"));
+    Solver packing(solver_inputs(loose("packing")));
     packing.initialise();
     packing.release();
     while (packing.time() < 0.05)
@@ -401,8 +402,8 @@ TEST(SoilSolver, PackingDilatancyReadsTheSkeletonsPackingWithinTheBoundsOfEquati
 TEST(SoilSolver, SoilCourantNumberSetsTheSoilsStepApartFromTheWaters) {
     // sph.soil_cfl = 0 (default) takes sph.cfl; given, it alone scales the soil's elastic limit.
     EXPECT_DOUBLE_EQ(soil_case().soil_cfl, 0.2);
-    Solver same(soil_case());
-    Solver half(soil_case({"sph.soil_cfl=0.1"}));
+    Solver same(solver_inputs(soil_case()));
+    Solver half(solver_inputs(soil_case({"sph.soil_cfl=0.1"})));
     same.initialise();
     half.initialise();
     EXPECT_EQ(soil_case({"sph.soil_cfl=0.1"}).cfl, 0.2);

@@ -3,6 +3,7 @@
 // without overshoot for any dt, a column behind its closed gate stays at rest, and the submerged case keys.
 #include "granval/core/error.hpp"
 #include "granval/sph/base/kernels.hpp"
+#include "granval/sph/io/case.hpp"
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/solvers/two_fluid_solver.hpp"
 
@@ -71,7 +72,7 @@ TEST(LinearFit, ReproducesALinearFieldExactly) {
 }
 
 TEST(TwoFluidSolver, ColumnInHydrostaticWaterFeelsExactlyItsBuoyantWeight) {
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     const double rho_l = 1000.0, g = 9.81, level = 0.06;
     // The exact hydrostatic field on every water particle; the walls extrapolate it (Adami), the soil fits
@@ -96,7 +97,7 @@ TEST(TwoFluidSolver, ColumnInHydrostaticWaterFeelsExactlyItsBuoyantWeight) {
 TEST(TwoFluidSolver, InFloatTheColumnFeelsItsBuoyantWeightToAFewPartsIn100000) {
     // The float build sums the fit's moments in float lanes (pressure_fit.hpp), the solve is in double: the
     // buoyancy must stay as exact as the walls' extrapolation allows (0.22 Pa/m of 9 810 here, measured).
-    TwoFluidSolver<2, float, CubicSpline<2, float>> solver(submerged_case());
+    TwoFluidSolver<2, float, CubicSpline<2, float>> solver(solver_inputs(submerged_case()));
     solver.initialise();
     const double rho_l = 1000.0, g = 9.81, level = 0.06;
     solver.impose_pressure([&](float, float y) { return static_cast<float>(rho_l * g * (level - y)); });
@@ -113,7 +114,7 @@ TEST(TwoFluidSolver, InFloatTheColumnFeelsItsBuoyantWeightToAFewPartsIn100000) {
 }
 
 TEST(TwoFluidSolver, InitialWaterIsHydrostaticAndFillsThePores) {
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     const auto& w = solver.water();
     const auto& phi = solver.fluid_fraction();
@@ -139,7 +140,7 @@ TEST(TwoFluidSolver, WaterFractionIsContinuousAsSoilLeavesTheWalls) {
     // where it is the only soil. The walls' solid fraction (mixture_fraction.hpp) must follow it
     // continuously: the Shepard average of the soil jumped from phi_k to 0 there, moving the phi_l of the
     // water beside the wall by 0.07 at one step (a 1e5 Pa shock in the runs).
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     auto& s = solver.soil();
     std::size_t top = 0;
@@ -172,7 +173,7 @@ TEST(TwoFluidSolver, WaterFractionIgnoresWhereTheWaterSitsAmongTheGrains) {
     // phi_s would fall by 0.47 phi_s (0.3 / 1.2)^2 = 0.018 for the one particle (its own W(0) stays in the
     // sum, its soil partner leaves); with the shifted lattice it would change by up to 0.044 here. With stiff
     // water that is kPa of pressure from a fraction of dx of seepage.
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     auto& w = solver.water();
     const double dx = 0.004;
@@ -207,7 +208,7 @@ TEST(TwoFluidSolver, WaterFractionIgnoresWhereTheWaterSitsAmongTheGrains) {
 }
 
 TEST(TwoFluidSolver, DragConservesMomentumAndNeverOvershoots) {
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     auto& s = solver.soil();
     auto& w = solver.water();
@@ -248,7 +249,7 @@ TEST(TwoFluidSolver, DragPorosityOfTheWaterDragsHarderAtTheColumnsSurfaceOnly) {
     // soil particle. Inside the column the two agree; at its surface the water's phi_l tends to 1, above the
     // pack's porosity, so the soil there receives more momentum from the same relative motion.
     auto gained = [](const std::string& porosity) {
-        Solver solver(submerged_case({"fluid.drag_porosity=" + porosity}));
+        Solver solver(solver_inputs(submerged_case({"fluid.drag_porosity=" + porosity})));
         solver.initialise();
         auto& s = solver.soil();
         for (std::size_t k = 0; k < s.size(); ++k)
@@ -275,7 +276,7 @@ TEST(TwoFluidSolver, DragPorosityOfTheWaterDragsHarderAtTheColumnsSurfaceOnly) {
 }
 
 TEST(TwoFluidSolver, ColumnBehindClosedGateStaysAtRestInWater) {
-    Solver solver(submerged_case());
+    Solver solver(solver_inputs(submerged_case()));
     solver.initialise();
     solver.release(); // removal = "kept": the gate stays
     while (solver.time() < 0.05)
@@ -299,14 +300,14 @@ TEST(TwoFluidSolver, StiffSoilSubStepsInsideTheWatersStep) {
         more.insert(more.begin(), stiff.begin(), stiff.end());
         return submerged_case(more);
     };
-    Solver lock(sets({"sph.soil_substeps=1"}));
+    Solver lock(solver_inputs(sets({"sph.soil_substeps=1"})));
     lock.initialise();
     const double soil_dt = lock.soil_solver().stable_dt(), water_dt = lock.water_stable_dt();
     ASSERT_LT(3.0 * soil_dt, water_dt) << "the case must make the soil the stiffer phase";
     EXPECT_DOUBLE_EQ(lock.step(1.0), soil_dt) << "lockstep: both at the smaller limit";
     EXPECT_EQ(lock.last_substeps(), 1);
 
-    Solver sub(sets({}));
+    Solver sub(solver_inputs(sets({})));
     sub.initialise();
     const double dt = sub.step(1.0);
     const int n = sub.last_substeps();
@@ -316,7 +317,7 @@ TEST(TwoFluidSolver, StiffSoilSubStepsInsideTheWatersStep) {
     EXPECT_GT(dt / (n - 1), soil_dt) << "no more sub-steps than needed, or one more for the full water step";
     EXPECT_DOUBLE_EQ(sub.soil_solver().time(), sub.time());
 
-    Solver capped(sets({"sph.soil_substeps=2"}));
+    Solver capped(solver_inputs(sets({"sph.soil_substeps=2"})));
     capped.initialise();
     EXPECT_DOUBLE_EQ(capped.step(1.0), 2.0 * soil_dt);
     EXPECT_EQ(capped.last_substeps(), 2);
@@ -324,7 +325,7 @@ TEST(TwoFluidSolver, StiffSoilSubStepsInsideTheWatersStep) {
     // Glycerine-like k = 5e-5 m/s: the drag's relaxation time tau = 1 / (C_d (1/rho_s + 1/rho_l)) with
     // Eq. (14)'s C_d = phi_l^2 rho~_l g / k at phi_s = 0.6 is 10 us, so the sub-stepped water step is held
     // to tau / 2 (the split drag then misses the drainage velocity by at most 2 %).
-    Solver slow(sets({"fluid.hydraulic_conductivity=5e-5"}));
+    Solver slow(solver_inputs(sets({"fluid.hydraulic_conductivity=5e-5"})));
     slow.initialise();
     const double tau = drag_relaxation_time(0.6 * 2500.0, 0.4 * 1000.0, 0.4 * 0.4 * 1000.0 * 9.81 / 5e-5);
     ASSERT_LT(0.5 * tau, water_dt);
@@ -361,7 +362,7 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
     auto run = [&](const std::vector<std::string>& more) {
         std::vector<std::string> sets = common;
         sets.insert(sets.end(), more.begin(), more.end());
-        auto solver = std::make_unique<Solver>(submerged_case(sets));
+        auto solver = std::make_unique<Solver>(solver_inputs(submerged_case(sets)));
         solver->initialise();
         solver->release();
         solver->step(1.0);
@@ -384,7 +385,7 @@ TEST(TwoFluidSolver, SubSteppedSoilAddsNoErrorToTheWatersStep) {
             x[static_cast<std::size_t>(soil.id[k])] = {soil.x[0][k], soil.x[1][k]};
         return x;
     };
-    Solver start(submerged_case(common));
+    Solver start(solver_inputs(submerged_case(common)));
     start.initialise();
     const auto x0 = positions_by_id(start), xl = positions_by_id(*lock), xs = positions_by_id(*sub);
     double largest = 0.0, worst = 0.0;
@@ -425,7 +426,7 @@ TEST(TwoFluidSolver, ARateDependentSkeletonInAViscousFluidCollapsesMoreSlowly) {
                                       "gate.removal=\"instant\"", "soil.dilatancy_model=\"critical_state\"",
                                       "soil.initial_solid_fraction=0.55"};
         sets.insert(sets.end(), more.begin(), more.end());
-        Solver solver(submerged_case(sets));
+        Solver solver(solver_inputs(submerged_case(sets)));
         solver.initialise();
         std::vector<double> x0(solver.soil().size()), y0(x0.size());
         for (std::size_t i = 0; i < x0.size(); ++i) {
@@ -452,7 +453,7 @@ TEST(TwoFluidSolver, WallRepulsionActsOnlyOnPoreWaterSinkingIntoTheFloor) {
     // At rest the walls' repulsion (models/wall_repulsion.hpp) must not touch a single acceleration; a water
     // particle of the column's bottom row moved down to 0.1 dx above the floor must feel Monaghan's force
     // from the wall particles within r0 = 0.8 dx, on top of what the Adami walls give it.
-    Solver on(submerged_case()), off(submerged_case({"sph.wall_repulsion=0"}));
+    Solver on(solver_inputs(submerged_case())), off(solver_inputs(submerged_case({"sph.wall_repulsion=0"})));
     on.initialise();
     off.initialise();
     const auto& w_on = on.water();

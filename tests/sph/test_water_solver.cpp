@@ -1,5 +1,6 @@
 // The assembled water solver on small cases with known answers.
 #include "granval/sph/base/kernels.hpp"
+#include "granval/sph/io/case.hpp"
 #include "granval/sph/solvers/water_solver.hpp"
 
 #include <algorithm>
@@ -41,7 +42,7 @@ TEST(WaterSolver, HydrostaticStateIsInDiscreteEquilibriumAtTheWalls) {
     // Water at rest: the SPH pressure gradient, walls included, must carry the weight. Only the
     // particle rows within one kernel support of the free surface (truncated kernel) are exempt.
     const double dx = 0.0025, level = 0.05;
-    WaterSolver<2, double, WendlandC2<2, double>> solver(tank_case(level, dx));
+    WaterSolver<2, double, WendlandC2<2, double>> solver(solver_inputs(tank_case(level, dx)));
     solver.initialise();
     const auto& f = solver.fluid();
     double worst = 0.0;
@@ -59,7 +60,7 @@ TEST(WaterSolver, MassIsConservedAndNothingMovesWithoutGravity) {
     auto spec = tank_case(0.04, 0.004);
     spec.gravity = 0.0;
     spec.sound_speed = 10.0;
-    WaterSolver<2, double, WendlandC2<2, double>> solver(spec);
+    WaterSolver<2, double, WendlandC2<2, double>> solver(solver_inputs(spec));
     solver.initialise();
     for (int n = 0; n < 50; ++n) solver.step(1.0);
     double vmax = 0.0;
@@ -70,8 +71,8 @@ TEST(WaterSolver, MassIsConservedAndNothingMovesWithoutGravity) {
 
 TEST(WaterSolver, FloatAndDoubleAgreeOnAShortDamBreak) {
     const CaseSpec spec = small_dam_break(0.0025, 0.05);
-    WaterSolver<2, double, WendlandC2<2, double>> d(spec);
-    WaterSolver<2, float, WendlandC2<2, float>> f(spec);
+    WaterSolver<2, double, WendlandC2<2, double>> d(solver_inputs(spec));
+    WaterSolver<2, float, WendlandC2<2, float>> f(solver_inputs(spec));
     d.initialise();
     f.initialise();
     while (d.time() < 0.05) d.step(static_cast<double>(0.05 - d.time()));
@@ -90,7 +91,7 @@ TEST(WaterSolver, DamBreakIsSecondOrderInTime) {
     auto positions = [&](double cfl) {
         CaseSpec spec = small_dam_break(0.005, end);
         spec.cfl = cfl;
-        WaterSolver<2, double, WendlandC2<2, double>> s(spec);
+        WaterSolver<2, double, WendlandC2<2, double>> s(solver_inputs(spec));
         s.initialise();
         while (s.time() < end - 1e-12)
             s.step(end - s.time());
@@ -118,7 +119,7 @@ TEST(WaterSolver, StrongDensityDiffusionStaysStable) {
     // diffusion's rate, stable only below delta dt c0 / h of about 0.16 (time_step.hpp); without
     // density_diffusion_limit this dam break blows up within 0.05 s.
     const CaseSpec spec = small_dam_break(0.005, 0.1, "density_diffusion = 1.0\n");
-    WaterSolver<2, double, WendlandC2<2, double>> s(spec);
+    WaterSolver<2, double, WendlandC2<2, double>> s(solver_inputs(spec));
     s.initialise();
     while (s.time() < 0.1 - 1e-12)
         s.step(0.1 - s.time());

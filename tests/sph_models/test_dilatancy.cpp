@@ -101,7 +101,7 @@ TYPED_TEST(Dilatancy, PlugsIntoDruckerPragerDenseHardensLooseSoftens) {
     // potential as printed, much less with the default eq8 potential, which dilates 18 times less.)
     using Real = TypeParam;
     const auto soil = DruckerPrager<Real>::from(
-        {.youngs_modulus = Real(150e6), .poisson_ratio = Real(0.3), .friction_angle_deg = Real(25)});
+        {.youngs_modulus = Real(150e6), .poisson_ratio = Real(0.3), .friction_angle = radians(Real(25))});
     const auto dil = CriticalStateDilatancy<Real>::from(Real(0.58), Real(4));
     VelocityGradient<2, Real> L;
     L(0, 1) = Real(1); // 1/s

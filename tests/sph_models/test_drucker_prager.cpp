@@ -16,8 +16,8 @@ template <class Real>
 DruckerPrager<Real> table_one(Real dilatancy_deg = 0, Real cohesion = 0) {
     return DruckerPrager<Real>::from({.youngs_modulus = Real(150e6),
                                       .poisson_ratio = Real(0.3),
-                                      .friction_angle_deg = Real(25),
-                                      .dilatancy_angle_deg = dilatancy_deg,
+                                      .friction_angle = radians(Real(25)),
+                                      .dilatancy_angle = radians(dilatancy_deg),
                                       .cohesion = cohesion});
 }
 
@@ -290,11 +290,11 @@ TYPED_TEST(DruckerPragerTest, BadParametersNameTheirKey) {
     using Real = TypeParam;
     using DP = DruckerPrager<Real>;
     const typename DP::Input ok{
-        .youngs_modulus = Real(150e6), .poisson_ratio = Real(0.3), .friction_angle_deg = Real(25)};
+        .youngs_modulus = Real(150e6), .poisson_ratio = Real(0.3), .friction_angle = radians(Real(25))};
     EXPECT_NO_THROW((void)DP::from(ok));
     for (const Real theta : {Real(0), Real(90), Real(95), Real(-5), std::numeric_limits<Real>::quiet_NaN()}) {
         auto in = ok;
-        in.friction_angle_deg = theta;
+        in.friction_angle = radians(theta);
         EXPECT_ERROR_NAMES(DP::from(in), "soil.friction_angle");
     }
     for (const Real nu : {Real(0), Real(0.5), Real(0.7)}) {
@@ -312,7 +312,7 @@ TYPED_TEST(DruckerPragerTest, BadParametersNameTheirKey) {
     EXPECT_ERROR_NAMES(DP::from(cohesive), "soil.cohesion");
     for (const Real psi : {Real(-1), Real(30)}) {
         auto in = ok;
-        in.dilatancy_angle_deg = psi;
+        in.dilatancy_angle = radians(psi);
         EXPECT_ERROR_NAMES(DP::from(in), "soil.dilatancy_angle");
     }
     // The message gives the value and the range too.

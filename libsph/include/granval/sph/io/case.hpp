@@ -3,8 +3,7 @@
 // typed, cross-checked specification the solver runs from (CaseSpec). docs/cases.md is generated from the
 // schema (`granval cases --markdown`) and a test keeps the two equal.
 #include "granval/core/schema.hpp"
-#include "granval/sph/models/drucker_prager.hpp"
-#include "granval/sph/operators/wall_boundary.hpp"
+#include "granval/sph/solvers/parameters.hpp"
 
 #include <string>
 #include <vector>
@@ -13,30 +12,6 @@ namespace granval::sph {
 
 /// Every key a case file accepts.
 const config::Schema& case_schema();
-
-struct Block {
-    double x0, x1, y0, y1; ///< m
-    [[nodiscard]] bool empty() const { return !(x1 > x0 && y1 > y0); }
-};
-
-// The case's options as types. Their names in the case file are read in one place, resolve_case (case.cpp);
-// solvers and runners compare these, never strings.
-enum class KernelKind { wendland_c2, cubic_spline };
-enum class Precision { float64, float32 };
-enum class DilatancyModel { fixed, critical_state };
-/// The phi of Eq. (10): the dilatancy state of Eq. (8), or the skeleton's packing rho / rho~_s.
-enum class DilatancyFraction { state, packing };
-/// The solid fraction the pore water sees: the grains' real volume rho_s / rho~_s, or phi of Eq. (8).
-enum class VolumeFraction { kinematic, dilatancy_state };
-/// Whose porosity phi_l enters the drag coefficient C_d = phi_l^2 rho~_l g / k of a soil-water pair: the soil
-/// particle's packing (grains, the default) or the water particle's fraction (water, the authors' code).
-enum class DragPorosity { grains, water };
-enum class GateRemoval { instant, lifted, kept };
-/// none: the paper's rate-independent skeleton; viscous_number: friction and phi_eq depend on I_v
-/// (models/viscous_rheology.hpp; not in the paper's model).
-enum class RateDependence { none, viscous_number };
-/// The soil's condition at the gate: that of the tank walls (soil.wall_condition), a smooth or a rough gate.
-enum class GateWallCondition { walls, free_slip, no_slip };
 
 /// The case-file names of the options ("double", "cubic_spline"), as run.json and messages print them.
 [[nodiscard]] const char* name(KernelKind k);
@@ -76,15 +51,6 @@ struct PoreFluidSpec {
         0.0; ///< s, tau_phi of the low-pass filter of phi_l (two_fluid_solver.hpp)
 };
 
-/// The gate that holds the column face until t = 0.
-struct GateSpec {
-    bool present = false;
-    double x = 0;                               ///< m, soil-side face
-    GateRemoval removal = GateRemoval::instant; ///< kept: never removed
-    double lift_speed = 1.0;                    ///< m/s
-    GateWallCondition wall_condition = GateWallCondition::walls;
-};
-
 /// The case, resolved and checked for consistency (geometry fits, resolution sane).
 struct CaseSpec {
     std::string name;
@@ -99,7 +65,7 @@ struct CaseSpec {
     // numerics
     double dx, smoothing_ratio, density_diffusion, artificial_viscosity, cfl;
     double soil_cfl = 0.25; ///< the soil's Courant number (sph.soil_cfl; = cfl unless given)
-    double wall_repulsion; ///< D / (g H) of the pore water's wall force (models/wall_repulsion.hpp)
+    double wall_repulsion;  ///< D / (g H) of the pore water's wall force (models/wall_repulsion.hpp)
     KernelKind kernel = KernelKind::wendland_c2;
     WallCondition wall_condition = WallCondition::NoSlip; ///< the fluid's velocity condition at walls
     Precision precision = Precision::float64;
@@ -125,6 +91,10 @@ struct CaseSpec {
 /// Builds the specification from a loaded configuration; throws granval::Error naming the key and value
 /// for contradictions (a column that does not fit the tank, a dx that yields no or too many particles).
 CaseSpec resolve_case(const config::Config& cfg);
+
+/// The parameter structs of the solvers (solvers/parameters.hpp) from a resolved case: SI units, angles in
+/// radians. Called where a solver is made, so that a spec edited after resolve_case (tests) is what it gets.
+[[nodiscard]] SolverInputs solver_inputs(const CaseSpec& spec);
 
 /// mu of the Coulomb floor friction of a soil case: tan(basal_friction) where given, else tan(friction_angle)
 /// on a no-slip floor; 0 (none) on a free-slip floor without basal friction or with floor_friction off.

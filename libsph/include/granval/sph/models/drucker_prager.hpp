@@ -82,24 +82,20 @@ struct DruckerPrager {
     Real cohesion;        ///< c, Pa (Table I: 0)
     PlasticPotential potential = PlasticPotential::eq8;
 
-    /// Case-file values, angles in degrees as the case file gives them.
+    /// The law's parameters, angles in radians (solvers/parameters.hpp converts the case file's degrees).
     struct Input {
         Real youngs_modulus;
         Real poisson_ratio;
-        Real friction_angle_deg;
-        Real dilatancy_angle_deg{};
+        Real friction_angle;
+        Real dilatancy_angle{};
         Real cohesion{};
         PlasticPotential potential = PlasticPotential::eq8;
     };
 
-    /// Converts degrees to radians and validates (granval::Error naming the key).
+    /// Validates (granval::Error naming the case-file key, angles in degrees).
     [[nodiscard]] static DruckerPrager from(const Input& in) {
-        const DruckerPrager m{in.youngs_modulus,
-                              in.poisson_ratio,
-                              radians(in.friction_angle_deg),
-                              radians(in.dilatancy_angle_deg),
-                              in.cohesion,
-                              in.potential};
+        const DruckerPrager m{in.youngs_modulus,  in.poisson_ratio, in.friction_angle,
+                              in.dilatancy_angle, in.cohesion,      in.potential};
         m.validate();
         return m;
     }

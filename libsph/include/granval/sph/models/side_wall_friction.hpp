@@ -19,7 +19,6 @@
 // the comparison between a plane-strain model and a narrow-tank experiment (docs/models.md,
 // docs/validation.md). Assumes a uniform sigma'_zz across the width (the depth-averaged reading of the
 // references).
-#include "granval/sph/models/flow_angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,10 +30,10 @@ template <class Real>
 struct SideWallFriction {
     Real coefficient = 0; ///< 2 tan(delta_w) / W, 1/m; 0 = off
 
-    /// delta_w in degrees, W the distance between the walls in m; off for delta_w = 0.
-    [[nodiscard]] static SideWallFriction from(double friction_angle_deg, double width) {
-        if (!(friction_angle_deg > 0.0) || !(width > 0.0)) return {};
-        return {static_cast<Real>(2.0 * std::tan(radians(friction_angle_deg)) / width)};
+    /// delta_w in radians, W the distance between the walls in m; off for delta_w = 0.
+    [[nodiscard]] static SideWallFriction from(double friction_angle, double width) {
+        if (!(friction_angle > 0.0) || !(width > 0.0)) return {};
+        return {static_cast<Real>(2.0 * std::tan(friction_angle) / width)};
     }
 
     [[nodiscard]] bool active() const { return coefficient > Real(0); }

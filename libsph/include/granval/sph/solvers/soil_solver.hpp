@@ -14,7 +14,6 @@
 #include "granval/sph/base/integrator.hpp"
 #include "granval/sph/base/neighbours.hpp"
 #include "granval/sph/base/time_step.hpp"
-#include "granval/sph/io/case.hpp"
 #include "granval/sph/io/setup.hpp"
 #include "granval/sph/models/artificial_stress.hpp"
 #include "granval/sph/models/dilatancy.hpp"
@@ -23,6 +22,7 @@
 #include "granval/sph/models/viscous_rheology.hpp"
 #include "granval/sph/operators/soil_operators.hpp"
 #include "granval/sph/operators/soil_wall_boundary.hpp"
+#include "granval/sph/solvers/parameters.hpp"
 #include "granval/sph/solvers/soil_state.hpp"
 
 #include <algorithm>
@@ -49,36 +49,38 @@ public:
     using Tensor = SymTensor<2, Real>;
     using Integrator = KickDriftKick<Dim, Real>;
 
-    explicit SoilSolver(const CaseSpec& c)
-        : case_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
+    /// The soil of a case (solver_inputs(), io/case.hpp).
+    explicit SoilSolver(const SolverInputs& in) : SoilSolver(in.tank, in.soil) {}
+    SoilSolver(const TankParameters& tank, const SoilParameters& p)
+        : tank_(tank), params_(p), kernel_{static_cast<Real>(tank.smoothing_ratio * tank.dx)},
           model_(DruckerPrager<Real>::from(
-              {static_cast<Real>(c.soil.youngs_modulus), static_cast<Real>(c.soil.poisson_ratio),
-               static_cast<Real>(c.soil.friction_angle), static_cast<Real>(c.soil.dilatancy_angle),
-               static_cast<Real>(c.soil.cohesion), c.soil.plastic_potential})),
-          gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
-          bulk_density_(static_cast<Real>(c.soil.density * c.soil.solid_fraction)),
-          buoyant_fraction_(static_cast<Real>(c.submerged() ? 1.0 - c.density / c.soil.density : 1.0)),
-          free_slip_(c.soil.wall_condition == WallCondition::FreeSlip),
-          gate_free_slip_(c.gate.wall_condition == GateWallCondition::walls
+              {static_cast<Real>(p.youngs_modulus), static_cast<Real>(p.poisson_ratio),
+               static_cast<Real>(p.friction_angle), static_cast<Real>(p.dilatancy_angle),
+               static_cast<Real>(p.cohesion), p.plastic_potential})),
+          gravity_{{Real(0), static_cast<Real>(-tank.gravity)}},
+          bulk_density_(static_cast<Real>(p.density * p.solid_fraction)),
+          buoyant_fraction_(static_cast<Real>(p.buoyant_fraction)),
+          free_slip_(p.wall_condition == WallCondition::FreeSlip),
+          gate_free_slip_(p.gate.wall_condition == GateWallCondition::walls
                               ? free_slip_
-                              : c.gate.wall_condition == GateWallCondition::free_slip),
-          basal_tan_(static_cast<Real>(std::tan(radians(c.soil.basal_friction)))),
-          floor_tan_(static_cast<Real>(floor_friction_coefficient(c.soil))),
-          side_walls_(SideWallFriction<Real>::from(c.soil.side_wall_friction, c.tank_width)),
-          critical_state_(c.soil.dilatancy_model == DilatancyModel::critical_state),
-          rate_dependent_(c.soil.rate_dependence == RateDependence::viscous_number),
-          rheology_(ViscousRheology<Real>::from(static_cast<Real>(c.soil.rheology_delta_mu),
-                                                static_cast<Real>(c.soil.rheology_i0),
-                                                static_cast<Real>(c.submerged() ? c.dynamic_viscosity : 0.0))),
-          packing_dilatancy_(c.soil.dilatancy_fraction == DilatancyFraction::packing),
-          initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
-          inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
-          dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(c.soil.equilibrium_solid_fraction),
-                                                        static_cast<Real>(c.soil.k3))) {
-        criteria_.cfl = static_cast<Real>(c.soil_cfl);
+                              : p.gate.wall_condition == GateWallCondition::free_slip),
+          basal_tan_(static_cast<Real>(p.basal_friction_coefficient)),
+          floor_tan_(static_cast<Real>(p.floor_friction_coefficient)),
+          side_walls_(SideWallFriction<Real>::from(p.side_wall_friction, tank.width)),
+          critical_state_(p.dilatancy_model == DilatancyModel::critical_state),
+          rate_dependent_(p.rate_dependence == RateDependence::viscous_number),
+          rheology_(ViscousRheology<Real>::from(static_cast<Real>(p.rheology_delta_mu),
+                                                static_cast<Real>(p.rheology_i0),
+                                                static_cast<Real>(p.pore_viscosity))),
+          packing_dilatancy_(p.dilatancy_fraction == DilatancyFraction::packing),
+          initial_packing_(static_cast<Real>(p.solid_fraction)),
+          inv_grain_density_(static_cast<Real>(1.0 / p.density)),
+          dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(p.equilibrium_solid_fraction),
+                                                        static_cast<Real>(p.k3))) {
+        criteria_.cfl = static_cast<Real>(p.cfl);
         wave_speed_ = model_.elastic_wave_speed(bulk_density_);
-        w_dx_ = kernel_.W(static_cast<Real>(c.dx));
-        grid_ = tank_grid<Dim, Real>(c, kernel_.support());
+        w_dx_ = kernel_.W(static_cast<Real>(tank.dx));
+        grid_ = tank_grid<Dim, Real>(tank, kernel_.support());
     }
     SoilSolver(const SoilSolver&) = delete;
     SoilSolver& operator=(const SoilSolver&) = delete;
@@ -92,11 +94,12 @@ public:
         wall_ = Set{};
         wall_.name = "wall";
         state_ = {};
-        const SoilSpec& s = case_.soil;
-        const double dx = case_.dx;
-        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 2, "Geostatic initial stress").
+        const SoilParameters& s = params_;
+        const double dx = tank_.dx;
+        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 2,
+        // "Geostatic initial stress").
         const double unit_weight =
-            s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
+            s.density * s.solid_fraction * tank_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));
         const auto ny = static_cast<std::int64_t>(std::floor(s.column_height / dx + 1e-9));
         std::int64_t id = 0;
@@ -112,24 +115,24 @@ public:
                               static_cast<Real>(s.solid_fraction));
             }
         // Tank walls: lattice points outside [0, L] x [0, H_wall] within wall_layers spacings.
-        const int layers = case_.wall_layers;
-        const auto tx = static_cast<std::int64_t>(std::llround(case_.tank_length / dx));
-        const auto ty = static_cast<std::int64_t>(std::llround(case_.tank_height / dx));
+        const int layers = tank_.wall_layers;
+        const auto tx = static_cast<std::int64_t>(std::llround(tank_.length / dx));
+        const auto ty = static_cast<std::int64_t>(std::llround(tank_.height / dx));
         const Real wall_mass = static_cast<Real>(static_cast<double>(bulk_density_) * dx * dx);
         for (std::int64_t j = -layers; j < ty; ++j)
             for (std::int64_t i = -layers; i < tx + layers; ++i) {
                 if (i >= 0 && i < tx && j >= 0) continue;
-                const double x = (static_cast<double>(i) + 0.5) * case_.tank_length / static_cast<double>(tx);
+                const double x = (static_cast<double>(i) + 0.5) * tank_.length / static_cast<double>(tx);
                 const double y = (static_cast<double>(j) + 0.5) * dx;
                 wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
                           wall_mass, id++);
             }
         gate_id0_ = id;
-        if (case_.gate.present) {
+        if (s.gate.present) {
             const auto gy = static_cast<std::int64_t>(std::ceil((s.column_height + kernel_.support()) / dx));
             for (std::int64_t j = 0; j < gy; ++j)
                 for (int k = 0; k < layers; ++k) {
-                    const double x = case_.gate.x + (static_cast<double>(k) + 0.5) * dx;
+                    const double x = s.gate.x + (static_cast<double>(k) + 0.5) * dx;
                     const double y = (static_cast<double>(j) + 0.5) * dx;
                     wall_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
                               wall_mass, id++);
@@ -144,13 +147,13 @@ public:
     /// Removes the gate (removal = "instant") or sets it moving up at gate.lift_speed ("lifted"); called at t
     /// = 0. removal = "kept" leaves it in place.
     void release() {
-        if (!gate_in_place_ || case_.gate.removal == GateRemoval::kept) return;
-        if (case_.gate.removal == GateRemoval::instant) {
+        if (!gate_in_place_ || params_.gate.removal == GateRemoval::kept) return;
+        if (params_.gate.removal == GateRemoval::instant) {
             remove_gate();
         } else {
             gate_lifting_ = true;
             for (std::size_t w = 0; w < wall_.size(); ++w)
-                if (wall_.id[w] >= gate_id0_) wall_.v[1][w] = static_cast<Real>(case_.gate.lift_speed);
+                if (wall_.id[w] >= gate_id0_) wall_.v[1][w] = static_cast<Real>(params_.gate.lift_speed);
         }
         update_forces();
     }
@@ -208,7 +211,7 @@ public:
     void reset_history() {
         std::fill(state_.plastic_strain.begin(), state_.plastic_strain.end(), Real(0));
         std::fill(state_.solid_fraction.begin(), state_.solid_fraction.end(),
-                  static_cast<Real>(case_.soil.solid_fraction));
+                  static_cast<Real>(params_.solid_fraction));
     }
 
     /// Elastic CFL (P-wave speed) and force criteria.
@@ -344,7 +347,7 @@ private:
                 lowest = std::min(lowest, wall_.x[1][w]);
             }
         // Gone once its lowest particle is a support above the initial column top.
-        if (lowest > static_cast<Real>(case_.soil.column_height) + kernel_.support())
+        if (lowest > static_cast<Real>(params_.column_height) + kernel_.support())
             remove_gate();
         else
             wall_cells_.build(grid_, wall_);
@@ -424,7 +427,7 @@ private:
 
     void accelerate() {
         const std::size_t n = soil_.size(), nw = wall_.size();
-        const Real eps = static_cast<Real>(case_.soil.artificial_stress);
+        const Real eps = static_cast<Real>(params_.artificial_stress);
         // Struct-of-arrays of sigma / rho^2 and of the artificial stress R for the pair loop (walls: R = 0),
         // so that it runs branch-free over each candidate range and vectorises.
         auto resize = [](std::array<std::vector<Real>, 6>& a, std::size_t size) {
@@ -466,7 +469,7 @@ private:
                                           set.m.data(),    set.rho.data(),  sr[0].data(), sr[1].data(),
                                           sr[2].data(),    sr[3].data(),    sr[4].data(), sr[5].data()};
         };
-        soil_momentum_rate(kernel_, {static_cast<Real>(case_.soil.artificial_viscosity), wave_speed_, w_dx_},
+        soil_momentum_rate(kernel_, {static_cast<Real>(params_.artificial_viscosity), wave_speed_, w_dx_},
                            source(soil_, soil_.v, soil_sr_), n, soil_cells_,
                            source(wall_, ghost_v_, wall_sr_), wall_.size(), wall_floor_.data(), wall_cells_,
                            soil_.a[0].data(), soil_.a[1].data(), floor_f_[0].data(), floor_f_[1].data());
@@ -486,7 +489,8 @@ private:
         }
     }
 
-    CaseSpec case_;
+    TankParameters tank_;
+    SoilParameters params_;
     Kernel kernel_;
     DruckerPrager<Real> model_;
     Vec<Dim, Real> gravity_;
@@ -499,9 +503,9 @@ private:
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     SideWallFriction<Real> side_walls_; ///< the tank's side walls out of the plane (soil.side_wall_friction)
     bool critical_state_;
-    bool rate_dependent_;           ///< soil.rate_dependence = viscous_number
+    bool rate_dependent_;            ///< soil.rate_dependence = viscous_number
     ViscousRheology<Real> rheology_; ///< mu(I_v), phi_eq(I_v) (viscous_rheology.hpp)
-    bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
+    bool packing_dilatancy_;         ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
     Real initial_packing_, inv_grain_density_;
     CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;

@@ -64,20 +64,19 @@
 //   the time step is not limited by the drag (k = 5e-5 m/s in glycerine solution).
 // The gate holds the soil only; the water is at rest and hydrostatic on both of its sides before t = 0.
 #include "granval/core/error.hpp"
-#include "granval/sph/io/case.hpp"
 #include "granval/sph/base/integrator.hpp"
-#include "granval/sph/operators/mixture_fraction.hpp"
+#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/base/time_step.hpp"
+#include "granval/sph/io/setup.hpp"
 #include "granval/sph/models/buoyancy.hpp"
 #include "granval/sph/models/darcy_drag.hpp"
-#include "granval/sph/base/neighbours.hpp"
+#include "granval/sph/models/tait.hpp"
+#include "granval/sph/operators/mixture_fraction.hpp"
 #include "granval/sph/operators/pairwise_drag.hpp"
 #include "granval/sph/operators/pore_pressure.hpp"
 #include "granval/sph/operators/pressure_fit.hpp"
-#include "granval/sph/io/setup.hpp"
-#include "granval/sph/solvers/soil_solver.hpp"
-#include "granval/sph/models/tait.hpp"
-#include "granval/sph/base/time_step.hpp"
 #include "granval/sph/operators/wcsph.hpp"
+#include "granval/sph/solvers/soil_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -103,23 +102,28 @@ public:
     using Set = ParticleSet<Dim, Real>;
     using Integrator = KickDriftKick<Dim, Real>;
 
-    explicit TwoFluidSolver(const CaseSpec& c)
-        : case_(c), soil_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
-          eos_{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed),
-               static_cast<Real>(c.eos_gamma)},
-          wcsph_{eos_, static_cast<Real>(c.dynamic_viscosity), static_cast<Real>(c.artificial_viscosity),
-                 static_cast<Real>(c.density_diffusion)},
-          gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
-          drag_(DarcyDrag<Real>::from(static_cast<Real>(c.pore.hydraulic_conductivity))),
-          grain_density_(static_cast<Real>(c.soil.density)),
-          viscosity_(static_cast<Real>(c.dynamic_viscosity)), no_slip_(c.wall_condition != WallCondition::FreeSlip),
-          kinematic_fraction_(c.pore.volume_fraction == VolumeFraction::kinematic) {
-        criteria_.cfl = static_cast<Real>(c.cfl);
+    explicit TwoFluidSolver(const SolverInputs& in)
+        : tank_(in.tank), water_params_(in.water), pore_(in.pore),
+          soil_(in.tank, in.soil), kernel_{static_cast<Real>(in.tank.smoothing_ratio * in.tank.dx)},
+          eos_{static_cast<Real>(in.water.density), static_cast<Real>(in.water.sound_speed),
+               static_cast<Real>(in.water.eos_gamma)},
+          wcsph_{eos_, static_cast<Real>(in.water.dynamic_viscosity),
+                 static_cast<Real>(in.water.artificial_viscosity),
+                 static_cast<Real>(in.water.density_diffusion)},
+          gravity_{{Real(0), static_cast<Real>(-in.tank.gravity)}},
+          drag_(DarcyDrag<Real>::from(static_cast<Real>(in.pore.hydraulic_conductivity))),
+          grain_density_(static_cast<Real>(in.soil.density)),
+          viscosity_(static_cast<Real>(in.water.dynamic_viscosity)),
+          column_solid_fraction_(static_cast<Real>(in.soil.solid_fraction)),
+          no_slip_(in.water.wall_condition != WallCondition::FreeSlip),
+          kinematic_fraction_(in.pore.volume_fraction == VolumeFraction::kinematic) {
+        const TankParameters& c = in.tank;
+        criteria_.cfl = static_cast<Real>(in.water.cfl);
         wcsph_.wall_repulsion =
-            WallRepulsion<Real>::monaghan(c.wall_repulsion, c.gravity, c.water_surface, c.dx);
+            WallRepulsion<Real>::monaghan(in.water.wall_repulsion, c.gravity, in.water.surface, c.dx);
         {
-            const Real phi_s = static_cast<Real>(c.soil.solid_fraction), phi_l = Real(1) - phi_s;
-            const Real rho_l = static_cast<Real>(c.density);
+            const Real phi_s = column_solid_fraction_, phi_l = Real(1) - phi_s;
+            const Real rho_l = static_cast<Real>(in.water.density);
             drag_time_ = drag_relaxation_time(phi_s * grain_density_, phi_l * rho_l,
                                               drag_.coefficient(phi_l, rho_l, static_cast<Real>(c.gravity)));
         }
@@ -137,7 +141,7 @@ public:
         soil_.initialise();
         water_ = Set{};
         wall_ = Set{};
-        build_particles(case_, eos_, water_, wall_);
+        build_particles(tank_, water_params_, eos_, water_, wall_);
         water_.name = "water";
         wall_.name = "water_wall";
         wall_volume_.assign(wall_.size(), volume0_);
@@ -178,7 +182,7 @@ public:
             std::min({water_stable_dt(), max_dt,
                       std::max(soil_dt, static_cast<Real>(kSubstepDragFraction) * drag_time_)});
         const auto [n, dt] = plan_substeps(
-            target, soil_dt, case_.soil_substeps > 0 ? case_.soil_substeps : kMaxSoilSubsteps,
+            target, soil_dt, pore_.soil_substeps > 0 ? pore_.soil_substeps : kMaxSoilSubsteps,
             static_cast<double>(water_.size()), static_cast<double>(soil_.soil().size()), kSoilStepCost);
         const Real sub_dt = dt / static_cast<Real>(n);
         Integrator::kick(water_, Real(0.5) * dt);
@@ -232,9 +236,8 @@ public:
     /// Statistics over the water particles inside the granular mass: where the interpolated solid fraction
     /// is at least half the column's initial one (pore_pressure.hpp).
     [[nodiscard]] PorePressureSummary pore_pressure_summary() const {
-        return summarise_pore_pressure(water_, phi_l_,
-                                       Real(0.5) * static_cast<Real>(case_.soil.solid_fraction),
-                                       clear_water(), soil_.soil(), grain_density_);
+        return summarise_pore_pressure(water_, phi_l_, Real(0.5) * column_solid_fraction_, clear_water(),
+                                       soil_.soil(), grain_density_);
     }
 
     /// Shepard interpolation of the water's excess pore pressure at a point (NaN where no water is near).
@@ -286,7 +289,7 @@ public:
         if (water_.size() == 0) throw Error("checkpoint: no particle set 'water'");
         Set scratch;
         wall_ = Set{};
-        build_particles(case_, eos_, scratch, wall_);
+        build_particles(tank_, water_params_, eos_, scratch, wall_);
         wall_.name = "water_wall";
         wall_volume_.assign(wall_.size(), volume0_);
         wall_cells_.build(grid_, wall_);
@@ -327,8 +330,8 @@ public:
 
 private:
     [[nodiscard]] ClearWater<Real> clear_water() const {
-        return {eos_.reference_density, static_cast<Real>(case_.gravity),
-                static_cast<Real>(case_.water_level)};
+        return {eos_.reference_density, static_cast<Real>(tank_.gravity),
+                static_cast<Real>(pore_.water_level)};
     }
 
     void update_forces() {
@@ -383,7 +386,7 @@ private:
         wall_phi_.resize(nw);
         wall_cover_.resize(nw);
         phi_l_.resize(n);
-        const Real floor = static_cast<Real>(case_.pore.min_fluid_fraction);
+        const Real floor = static_cast<Real>(pore_.min_fluid_fraction);
         // Each water particle's phi_l relaxes towards the value the soil gives with time constant tau_phi
         // (exact exponential over the time since the last call): a low-pass filter of the particle-scale
         // noise of the soil's positions, which the stiff water would otherwise turn into pressure noise.
@@ -392,7 +395,7 @@ private:
             phi_by_id_.assign(n, Real(1));
             phi_time_ = time_;
         }
-        const Real tau = static_cast<Real>(case_.pore.fraction_relaxation_time);
+        const Real tau = static_cast<Real>(pore_.fraction_relaxation_time);
         const Real keep =
             tau > Real(0)
                 ? static_cast<Real>(std::exp(-std::max(0.0, time_ - phi_time_) / static_cast<double>(tau)))
@@ -554,13 +557,15 @@ private:
     /// Darcy drag over dt (pairwise_drag.hpp): every overlapping soil-water pair exchanges its exactly
     /// relaxed impulse, computed once from the velocities before the step.
     void exchange_drag(Real dt) {
-        exchange_pairwise_drag(kernel_, drag_, grain_density_, static_cast<Real>(case_.gravity), dt,
+        exchange_pairwise_drag(kernel_, drag_, grain_density_, static_cast<Real>(tank_.gravity), dt,
                                soil_.soil(), soil_volume_.data(), soil_.cells(), water_, volume_.data(),
                                rho_t_.data(), water_cells_, drag_scratch_,
-                               case_.pore.drag_porosity == DragPorosity::water ? phi_l_.data() : nullptr);
+                               pore_.drag_porosity == DragPorosity::water ? phi_l_.data() : nullptr);
     }
 
-    CaseSpec case_;
+    TankParameters tank_;
+    WaterParameters water_params_;
+    PoreCoupling pore_;
     SoilSolver<Dim, Real, Kernel> soil_;
     Kernel kernel_;
     TaitEquationOfState<Real> eos_;
@@ -568,6 +573,7 @@ private:
     Vec<Dim, Real> gravity_;
     DarcyDrag<Real> drag_;
     Real grain_density_, viscosity_;
+    Real column_solid_fraction_; ///< phi_0 of the initial packing
     bool no_slip_;
     bool kinematic_fraction_;
     Real volume0_ = 0;

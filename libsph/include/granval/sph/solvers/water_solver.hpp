@@ -5,13 +5,13 @@
 //   velocity -> acceleration (viscous terms on the predicted velocity) -> half kick.
 // Second order in time (integrator.hpp).
 // Physics lives in the model headers; this class only orders them.
-#include "granval/sph/io/case.hpp"
 #include "granval/sph/base/integrator.hpp"
 #include "granval/sph/base/neighbours.hpp"
-#include "granval/sph/io/setup.hpp"
 #include "granval/sph/base/time_step.hpp"
+#include "granval/sph/io/setup.hpp"
 #include "granval/sph/operators/wall_boundary.hpp"
 #include "granval/sph/operators/wcsph.hpp"
+#include "granval/sph/solvers/parameters.hpp"
 
 #include <algorithm>
 #include <array>
@@ -27,16 +27,19 @@ public:
     using Set = ParticleSet<Dim, Real>;
     using Integrator = KickDriftKick<Dim, Real>;
 
-    explicit WaterSolver(const CaseSpec& c)
-        : case_(c), kernel_{static_cast<Real>(c.smoothing_ratio * c.dx)},
-          params_{{static_cast<Real>(c.density), static_cast<Real>(c.sound_speed), static_cast<Real>(c.eos_gamma)},
-                  static_cast<Real>(c.dynamic_viscosity), static_cast<Real>(c.artificial_viscosity),
-                  static_cast<Real>(c.density_diffusion)},
-          gravity_{{Real(0), static_cast<Real>(-c.gravity)}},
-          wall_condition_(c.wall_condition) {
-        criteria_.cfl = static_cast<Real>(c.cfl);
-        wall_state_.volume = static_cast<Real>(std::pow(c.dx, Dim));
-        grid_ = tank_grid<Dim, Real>(c, kernel_.support());
+    /// The water of a case (solver_inputs(), io/case.hpp).
+    explicit WaterSolver(const SolverInputs& in) : WaterSolver(in.tank, in.water) {}
+    WaterSolver(const TankParameters& tank, const WaterParameters& w)
+        : tank_(tank), water_(w), kernel_{static_cast<Real>(tank.smoothing_ratio * tank.dx)},
+          params_{{static_cast<Real>(w.density), static_cast<Real>(w.sound_speed),
+                   static_cast<Real>(w.eos_gamma)},
+                  static_cast<Real>(w.dynamic_viscosity),
+                  static_cast<Real>(w.artificial_viscosity),
+                  static_cast<Real>(w.density_diffusion)},
+          gravity_{{Real(0), static_cast<Real>(-tank.gravity)}}, wall_condition_(w.wall_condition) {
+        criteria_.cfl = static_cast<Real>(w.cfl);
+        wall_state_.volume = static_cast<Real>(std::pow(tank.dx, Dim));
+        grid_ = tank_grid<Dim, Real>(tank, kernel_.support());
     }
 
     WaterSolver(const WaterSolver&) = delete; // the cell lists point at grid_
@@ -46,7 +49,7 @@ public:
     void initialise() {
         fluid_ = Set{};
         wall_ = Set{};
-        build_particles(case_, params_.eos, fluid_, wall_);
+        build_particles(tank_, water_, params_.eos, fluid_, wall_);
         prepare(true);
     }
 
@@ -57,7 +60,7 @@ private:
     void prepare(bool evaluate) {
         if (wall_.size() == 0) {
             Set scratch;
-            build_particles(case_, params_.eos, scratch, wall_);
+            build_particles(tank_, water_, params_.eos, scratch, wall_);
         }
         wall_cells_.build(grid_, wall_);
         fluid_cells_.build(grid_, fluid_);
@@ -66,7 +69,8 @@ private:
         // step's predicted velocity and at its midpoint (integrator.hpp), which the restored state no longer
         // holds.
         update_pressure(params_.eos, fluid_);
-        extrapolate_wall_state(kernel_, params_.eos, gravity_, wall_condition_, wall_, wall_state_, fluid_, fluid_cells_);
+        extrapolate_wall_state(kernel_, params_.eos, gravity_, wall_condition_, wall_, wall_state_, fluid_,
+                               fluid_cells_);
         if (evaluate) accelerate();
     }
 
@@ -117,9 +121,7 @@ public:
     }
 
     /// First non-finite field of the fluid, as text naming the particle; empty when all are finite.
-    [[nodiscard]] std::string find_non_finite() const {
-        return find_non_finite_particle(fluid_, "fluid");
-    }
+    [[nodiscard]] std::string find_non_finite() const { return find_non_finite_particle(fluid_, "fluid"); }
 
     [[nodiscard]] double time() const { return time_; }
     void set_time(double t, long steps) {
@@ -139,18 +141,20 @@ private:
     /// Pressure, wall state and acceleration at the current positions and densities.
     void update_forces() {
         update_pressure(params_.eos, fluid_);
-        extrapolate_wall_state(kernel_, params_.eos, gravity_, wall_condition_, wall_, wall_state_, fluid_, fluid_cells_);
+        extrapolate_wall_state(kernel_, params_.eos, gravity_, wall_condition_, wall_, wall_state_, fluid_,
+                               fluid_cells_);
         accelerate();
     }
 
     void accelerate() {
         fluid_q_.update(fluid_);
         wall_q_.update(wall_);
-        compute_acceleration(kernel_, params_, gravity_, fluid_, fluid_q_, fluid_cells_, wall_, wall_q_, wall_state_,
-                             wall_cells_);
+        compute_acceleration(kernel_, params_, gravity_, fluid_, fluid_q_, fluid_cells_, wall_, wall_q_,
+                             wall_state_, wall_cells_);
     }
 
-    CaseSpec case_;
+    TankParameters tank_;
+    WaterParameters water_;
     Kernel kernel_;
     WcsphParameters<Real> params_;
     Vec<Dim, Real> gravity_;
