@@ -19,11 +19,11 @@
 #include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
 #include "granval/sph/models/side_wall_friction.hpp"
+#include "granval/sph/models/soil_state.hpp"
 #include "granval/sph/models/viscous_rheology.hpp"
 #include "granval/sph/operators/soil_operators.hpp"
 #include "granval/sph/operators/soil_wall_boundary.hpp"
 #include "granval/sph/solvers/parameters.hpp"
-#include "granval/sph/solvers/soil_state.hpp"
 
 #include <algorithm>
 #include <cmath>
