@@ -14,9 +14,10 @@ using namespace granval;
 using namespace granval::sph;
 
 namespace {
-const std::string kColumn = "[tank]\nlength = 0.2\nheight = 0.1\n[soil]\ncolumn_length = 0.03\ncolumn_height = 0.04\n"
-                            "[sph]\ndx = 0.004\nkernel = \"cubic_spline\"\nsmoothing_ratio = 1.2\nwall_layers = 3\n"
-                            "cfl = 0.2\n[time]\nend = 1.0\n";
+const std::string kColumn =
+    "[tank]\nlength = 0.2\nheight = 0.1\n[soil]\ncolumn_length = 0.03\ncolumn_height = 0.04\n"
+    "[sph]\ndx = 0.004\nkernel = \"cubic_spline\"\nsmoothing_ratio = 1.2\nwall_layers = 3\n"
+    "cfl = 0.2\n[time]\nend = 1.0\n";
 
 CaseSpec soil_case(const std::vector<std::string>& sets = {}) {
     return resolve_case(config::parse(case_schema(), kColumn, "soil", sets));
@@ -57,7 +58,8 @@ TEST(SoilSolver, GeostaticColumnBehindClosedGateStaysAtRest) {
     Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6"})));
     solver.initialise();
     ASSERT_TRUE(solver.gate_in_place());
-    while (solver.time() < 0.05) solver.step(0.05 - solver.time());
+    while (solver.time() < 0.05)
+        solver.step(0.05 - solver.time());
     const auto& s = solver.soil();
     // The weight is carried: the mean sigma_yy below the top support matches the mean geostatic stress there
     // (single particles show the row-to-row oscillation of SPH stress, +-50 %, that the mean does not).
@@ -80,8 +82,10 @@ TEST(SoilSolver, ReleasedColumnFlowsOutAndKeepsItsMass) {
     solver.release();
     EXPECT_FALSE(solver.gate_in_place());
     double m0 = 0.0;
-    for (double m : solver.soil().m) m0 += m;
-    while (solver.time() < 0.1) solver.step(0.1 - solver.time());
+    for (double m : solver.soil().m)
+        m0 += m;
+    while (solver.time() < 0.1)
+        solver.step(0.1 - solver.time());
     double xmax = 0.0, m1 = 0.0;
     for (std::size_t i = 0; i < solver.soil().size(); ++i) {
         xmax = std::max(xmax, solver.soil().x[0][i]);
@@ -101,7 +105,8 @@ TEST(SoilSolver, FreePairConservesMomentum) {
     auto& s = solver.soil();
     auto& st = solver.state();
     const std::size_t n = s.size();
-    for (std::size_t i = 0; i < n; ++i) { // park all particles far apart in the middle of the tank, out of range
+    for (std::size_t i = 0; i < n;
+         ++i) { // park all particles far apart in the middle of the tank, out of range
         s.x[0][i] = 0.015 + 0.0105 * static_cast<double>(i % 17); // 0.0105 m > the support 2.4 dx = 0.0096 m
         s.x[1][i] = 0.12 + 0.0105 * static_cast<double>(i / 17);
         s.v[0][i] = s.v[1][i] = 0.0;
@@ -162,12 +167,15 @@ TEST(SoilCase, BadInputNamesTheKey) {
 }
 
 TEST(SoilSolver, LiftedGateRisesAndLeaves) {
-    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6", "gate.removal=lifted", "gate.lift_speed=1.0"})));
+    Solver solver(
+        solver_inputs(soil_case({"soil.youngs_modulus=1e6", "gate.removal=lifted", "gate.lift_speed=1.0"})));
     solver.initialise();
     solver.release();
-    while (solver.time() < 0.02) solver.step(0.02 - solver.time());
+    while (solver.time() < 0.02)
+        solver.step(0.02 - solver.time());
     EXPECT_TRUE(solver.gate_in_place()) << "at 1 m/s the gate's foot is at 0.02 m, below the column top";
-    while (solver.time() < 0.08) solver.step(0.08 - solver.time());
+    while (solver.time() < 0.08)
+        solver.step(0.08 - solver.time());
     EXPECT_FALSE(solver.gate_in_place()) << "removed once its foot is a support above the column top";
     EXPECT_TRUE(solver.find_non_finite().empty());
 }
@@ -177,8 +185,9 @@ TEST(SoilSolver, AFreeSlipLiftedGateLeavesTheColumnTopWhereItWas) {
     // the column up (dry_loose at dx = 5 mm: the top 24 mm higher at 0.08 s, docs/models.md; this smaller
     // column at dx = 4 mm is asked for more than dx by 0.04 s); a smooth gate slides past it.
     auto top_rise = [](const std::string& gate_condition) {
-        Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted", "gate.lift_speed=0.8",
-                                 "gate.wall_condition=" + gate_condition})));
+        Solver solver(
+            solver_inputs(soil_case({"soil.youngs_modulus=150e6", "gate.removal=lifted",
+                                     "gate.lift_speed=0.8", "gate.wall_condition=" + gate_condition})));
         solver.initialise();
         const auto top = [&] {
             return *std::max_element(solver.soil().x[1].begin(), solver.soil().x[1].end());
@@ -204,10 +213,12 @@ TEST(SoilSolver, FreeSlipFloorLetsTheColumnSpreadFartherThanNoSlip) {
 }
 
 TEST(SoilSolver, TheRateDependenceLeavesADryColumnAsItIs) {
-    // A dry skeleton has no pore fluid: I_v = 0, so soil.rate_dependence = viscous_number is the paper's model.
+    // A dry skeleton has no pore fluid: I_v = 0, so soil.rate_dependence = viscous_number is the paper's
+    // model.
     const auto plain = extent_after(0.05, {"soil.dilatancy_model=critical_state"});
-    const auto rate = extent_after(0.05, {"soil.dilatancy_model=critical_state", "soil.rate_dependence=viscous_number",
-                                          "fluid.dynamic_viscosity=1.2e-2"});
+    const auto rate =
+        extent_after(0.05, {"soil.dilatancy_model=critical_state", "soil.rate_dependence=viscous_number",
+                            "fluid.dynamic_viscosity=1.2e-2"});
     EXPECT_EQ(plain, rate);
 }
 
@@ -242,18 +253,22 @@ TEST(SoilSolver, NonFiniteStressIsReportedWithParticleAndPlace) {
     EXPECT_TRUE(solver.find_non_finite().empty());
     solver.state().stress[3].xy = std::nan("");
     const std::string msg = solver.find_non_finite();
-    EXPECT_NE(msg.find("stress of soil particle " + std::to_string(solver.soil().id[3])), std::string::npos) << msg;
+    EXPECT_NE(msg.find("stress of soil particle " + std::to_string(solver.soil().id[3])), std::string::npos)
+        << msg;
     EXPECT_NE(msg.find(" m"), std::string::npos) << msg;
 }
 
 TEST(SoilSolver, CriticalStateSolidFractionRelaxesTowardsEquilibrium) {
-    Solver solver(solver_inputs(soil_case({"soil.youngs_modulus=1e6", "soil.dilatancy_model=critical_state",
-                             "soil.initial_solid_fraction=0.60", "soil.equilibrium_solid_fraction=0.58"})));
+    Solver solver(solver_inputs(
+        soil_case({"soil.youngs_modulus=1e6", "soil.dilatancy_model=critical_state",
+                   "soil.initial_solid_fraction=0.60", "soil.equilibrium_solid_fraction=0.58"})));
     solver.initialise();
     solver.release();
-    while (solver.time() < 0.05) solver.step(0.05 - solver.time());
+    while (solver.time() < 0.05)
+        solver.step(0.05 - solver.time());
     double lo = 1.0, hi = 0.0;
-    for (double phi : solver.state().solid_fraction) lo = std::min(lo, phi), hi = std::max(hi, phi);
+    for (double phi : solver.state().solid_fraction)
+        lo = std::min(lo, phi), hi = std::max(hi, phi);
     EXPECT_GE(lo, 0.58) << "never passes phi_eq";
     EXPECT_LE(hi, 0.60);
     EXPECT_LT(lo, 0.60 - 1e-4) << "sheared particles dilated";
@@ -408,4 +423,57 @@ TEST(SoilSolver, SoilCourantNumberSetsTheSoilsStepApartFromTheWaters) {
     half.initialise();
     EXPECT_EQ(soil_case({"sph.soil_cfl=0.1"}).cfl, 0.2);
     EXPECT_NEAR(half.stable_dt() / same.stable_dt(), 0.5, 1e-12);
+}
+
+namespace {
+/// A second constitutive law for the interface test: Hooke's law on the Jaumann rate, which never yields.
+struct ElasticLaw {
+    using State = SoilState<double>;
+    DruckerPrager<double> hooke;
+    [[nodiscard]] double elastic_wave_speed(double rho) const { return hooke.elastic_wave_speed(rho); }
+    [[nodiscard]] double friction_angle() const { return hooke.friction_angle; }
+    void append_at_rest(State& s, double depth, double unit_weight) const {
+        s.append(hooke.geostatic_stress(depth, unit_weight), 0.0, 0.6);
+    }
+    void compute_stress(State& s, std::size_t i, const VelocityGradient<2, double>& L, double,
+                        double dt) const {
+        s.stress[i] = rotate(s.stress[i], spin(L), dt) + hooke.elastic_increment(strain_rate(L) * dt);
+    }
+    void reset_history(State& s) const { std::fill(s.plastic_strain.begin(), s.plastic_strain.end(), 0.0); }
+    [[nodiscard]] double dilatancy_fraction(const State& s, std::size_t i, double) const {
+        return s.solid_fraction[i];
+    }
+};
+static_assert(ConstitutiveLaw<ElasticLaw, double>);
+static_assert(ConstitutiveLaw<DruckerPragerSkeleton<double>, double>);
+} // namespace
+
+TEST(SoilSolver, TakesItsConstitutiveLawAsAType) {
+    // The same column and numerics with two laws: the paper's skeleton flows out of the opened gate (see
+    // ReleasedColumnFlowsOutAndKeepsItsMass); an elastic solid of the same stiffness stands, sagging by
+    // its elastic strain only.
+    const SolverInputs in = solver_inputs(soil_case({"soil.youngs_modulus=1e6"}));
+    const DruckerPragerSkeleton<double> paper(skeleton_law_input<double>(in.soil));
+    SoilSolver<2, double, CubicSpline<2, double>, ElasticLaw> elastic(in.tank, in.soil,
+                                                                      ElasticLaw{paper.yield_model()});
+    Solver plastic(in);
+    // How far the front particle moves out in 0.1 s.
+    auto advance = [](auto& solver) {
+        auto front = [&solver] {
+            double xmax = 0.0;
+            for (std::size_t i = 0; i < solver.soil().size(); ++i)
+                xmax = std::max(xmax, solver.soil().x[0][i]);
+            return xmax;
+        };
+        solver.initialise();
+        const double x0 = front();
+        solver.release();
+        while (solver.time() < 0.1)
+            solver.step(0.1 - solver.time());
+        EXPECT_TRUE(solver.find_non_finite().empty());
+        return front() - x0;
+    };
+    EXPECT_LT(advance(elastic), 0.001) << "m; an elastic column of E = 1 MPa bulges by its strain only";
+    EXPECT_GT(advance(plastic), 0.01) << "m; the Drucker-Prager column flows out";
+    EXPECT_EQ(elastic.law().friction_angle(), paper.friction_angle());
 }

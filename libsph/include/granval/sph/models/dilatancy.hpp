@@ -16,6 +16,11 @@
 
 namespace granval::sph {
 
+/// The dilatancy angle: fixed (soil.dilatancy_angle) or that of the critical state (CriticalStateDilatancy).
+enum class DilatancyModel { fixed, critical_state };
+/// The phi of Eq. (10): the dilatancy state of Eq. (8), or the skeleton's packing rho / rho~_s.
+enum class DilatancyFraction { state, packing };
+
 /// The shear rate of Eq. (8) as the authors' code takes it: gamma_dot = sqrt(e:e / 2), e the deviator of the
 /// strain rate = sqrt(J2) of the strain rate. The deviator is the plane-strain 3D one (e_zz = -tr/3), the
 /// same as the stress invariants of the yield function use: an in-plane isotropic compression is a real

@@ -24,6 +24,10 @@
 
 namespace granval::sph {
 
+/// none: the paper's rate-independent skeleton; viscous_number: friction and phi_eq depend on I_v (this
+/// model; not in the paper's).
+enum class RateDependence { none, viscous_number };
+
 template <class Real>
 struct ViscousRheology {
     Real delta_mu;  ///< mu_2 - mu_1 (Boyer et al. 2011: 0.38)

@@ -2,7 +2,10 @@
 // What each solver is given: small parameter structs in SI units, angles in radians, options as enums. They
 // are built from a resolved case by solver_inputs() (io/case.hpp, case.cpp), the one place that converts the
 // case file's units and names; the solvers keep these and nothing of the case file.
+#include "granval/sph/models/dilatancy.hpp"
 #include "granval/sph/models/drucker_prager.hpp"
+#include "granval/sph/models/drucker_prager_skeleton.hpp"
+#include "granval/sph/models/viscous_rheology.hpp"
 #include "granval/sph/operators/wall_boundary.hpp"
 
 #include <vector>
@@ -15,22 +18,17 @@ struct Block {
     [[nodiscard]] bool empty() const { return !(x1 > x0 && y1 > y0); }
 };
 
-// The case's options as types. Their names in the case file are read in one place, resolve_case (case.cpp);
-// solvers and runners compare these, never strings.
+// The case's options as types (those of one model are declared with it: PlasticPotential, DilatancyModel,
+// DilatancyFraction, RateDependence). Their names in the case file are read in one place, resolve_case
+// (case.cpp); solvers and runners compare these, never strings.
 enum class KernelKind { wendland_c2, cubic_spline };
 enum class Precision { float64, float32 };
-enum class DilatancyModel { fixed, critical_state };
-/// The phi of Eq. (10): the dilatancy state of Eq. (8), or the skeleton's packing rho / rho~_s.
-enum class DilatancyFraction { state, packing };
 /// The solid fraction the pore water sees: the grains' real volume rho_s / rho~_s, or phi of Eq. (8).
 enum class VolumeFraction { kinematic, dilatancy_state };
 /// Whose porosity phi_l enters the drag coefficient C_d = phi_l^2 rho~_l g / k of a soil-water pair: the soil
 /// particle's packing (grains, the default) or the water particle's fraction (water, the authors' code).
 enum class DragPorosity { grains, water };
 enum class GateRemoval { instant, lifted, kept };
-/// none: the paper's rate-independent skeleton; viscous_number: friction and phi_eq depend on I_v
-/// (models/viscous_rheology.hpp; not in the paper's model).
-enum class RateDependence { none, viscous_number };
 /// The soil's condition at the gate: that of the tank walls (soil.wall_condition), a smooth or a rough gate.
 enum class GateWallCondition { walls, free_slip, no_slip };
 
@@ -98,6 +96,24 @@ struct SoilParameters {
     double cfl = 0.2;                      ///< -, Courant number on the P-wave speed
     GateSpec gate;
 };
+
+/// The skeleton law's parameters in the solver's precision.
+template <class Real>
+[[nodiscard]] typename DruckerPragerSkeleton<Real>::Input skeleton_law_input(const SoilParameters& p) {
+    return {.yield = {static_cast<Real>(p.youngs_modulus), static_cast<Real>(p.poisson_ratio),
+                      static_cast<Real>(p.friction_angle), static_cast<Real>(p.dilatancy_angle),
+                      static_cast<Real>(p.cohesion), p.plastic_potential},
+            .dilatancy_model = p.dilatancy_model,
+            .dilatancy_fraction = p.dilatancy_fraction,
+            .equilibrium_solid_fraction = static_cast<Real>(p.equilibrium_solid_fraction),
+            .k3 = static_cast<Real>(p.k3),
+            .rate_dependence = p.rate_dependence,
+            .rheology_delta_mu = static_cast<Real>(p.rheology_delta_mu),
+            .rheology_i0 = static_cast<Real>(p.rheology_i0),
+            .pore_viscosity = static_cast<Real>(p.pore_viscosity),
+            .initial_packing = static_cast<Real>(p.solid_fraction),
+            .inverse_grain_density = static_cast<Real>(1.0 / p.density)};
+}
 
 /// The interaction of a submerged column with its pore water (Wang et al. 2017 Eqs. 13-15) and how the
 /// two-fluid solver steps the two phases.

@@ -16,19 +16,19 @@
 #include "granval/sph/base/time_step.hpp"
 #include "granval/sph/io/setup.hpp"
 #include "granval/sph/models/artificial_stress.hpp"
-#include "granval/sph/models/dilatancy.hpp"
-#include "granval/sph/models/drucker_prager.hpp"
+#include "granval/sph/models/drucker_prager_skeleton.hpp"
 #include "granval/sph/models/side_wall_friction.hpp"
 #include "granval/sph/models/soil_state.hpp"
-#include "granval/sph/models/viscous_rheology.hpp"
 #include "granval/sph/operators/soil_operators.hpp"
 #include "granval/sph/operators/soil_wall_boundary.hpp"
 #include "granval/sph/solvers/parameters.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granval::sph {
@@ -41,7 +41,9 @@ namespace granval::sph {
 /// the floor's volume.
 inline constexpr double kSoilDensityFloor = 0.5;
 
-template <int Dim, class Real, class Kernel>
+/// Law: the skeleton's constitutive law (ConstitutiveLaw, models/drucker_prager_skeleton.hpp).
+template <int Dim, class Real, class Kernel, class Law = DruckerPragerSkeleton<Real>>
+requires ConstitutiveLaw<Law, Real>
 class SoilSolver {
 public:
     static_assert(Dim == 2, "the soil solver is plane strain");
@@ -50,14 +52,16 @@ public:
     using Integrator = KickDriftKick<Dim, Real>;
 
     /// The soil of a case (solver_inputs(), io/case.hpp).
-    explicit SoilSolver(const SolverInputs& in) : SoilSolver(in.tank, in.soil) {}
-    SoilSolver(const TankParameters& tank, const SoilParameters& p)
+    explicit SoilSolver(const SolverInputs& in) requires std::same_as<Law, DruckerPragerSkeleton<Real>>
+        : SoilSolver(in.tank, in.soil) {}
+    /// The paper's skeleton law with the case's parameters.
+    SoilSolver(const TankParameters& tank,
+               const SoilParameters& p) requires std::same_as<Law, DruckerPragerSkeleton<Real>>
+        : SoilSolver(tank, p, Law(skeleton_law_input<Real>(p))) {}
+    /// Any law (ConstitutiveLaw); p gives the column, the walls and the numerics.
+    SoilSolver(const TankParameters& tank, const SoilParameters& p, Law law)
         : tank_(tank), params_(p), kernel_{static_cast<Real>(tank.smoothing_ratio * tank.dx)},
-          model_(DruckerPrager<Real>::from(
-              {static_cast<Real>(p.youngs_modulus), static_cast<Real>(p.poisson_ratio),
-               static_cast<Real>(p.friction_angle), static_cast<Real>(p.dilatancy_angle),
-               static_cast<Real>(p.cohesion), p.plastic_potential})),
-          gravity_{{Real(0), static_cast<Real>(-tank.gravity)}},
+          law_(std::move(law)), gravity_{{Real(0), static_cast<Real>(-tank.gravity)}},
           bulk_density_(static_cast<Real>(p.density * p.solid_fraction)),
           buoyant_fraction_(static_cast<Real>(p.buoyant_fraction)),
           free_slip_(p.wall_condition == WallCondition::FreeSlip),
@@ -66,19 +70,9 @@ public:
                               : p.gate.wall_condition == GateWallCondition::free_slip),
           basal_tan_(static_cast<Real>(p.basal_friction_coefficient)),
           floor_tan_(static_cast<Real>(p.floor_friction_coefficient)),
-          side_walls_(SideWallFriction<Real>::from(p.side_wall_friction, tank.width)),
-          critical_state_(p.dilatancy_model == DilatancyModel::critical_state),
-          rate_dependent_(p.rate_dependence == RateDependence::viscous_number),
-          rheology_(ViscousRheology<Real>::from(static_cast<Real>(p.rheology_delta_mu),
-                                                static_cast<Real>(p.rheology_i0),
-                                                static_cast<Real>(p.pore_viscosity))),
-          packing_dilatancy_(p.dilatancy_fraction == DilatancyFraction::packing),
-          initial_packing_(static_cast<Real>(p.solid_fraction)),
-          inv_grain_density_(static_cast<Real>(1.0 / p.density)),
-          dilatancy_(CriticalStateDilatancy<Real>::from(static_cast<Real>(p.equilibrium_solid_fraction),
-                                                        static_cast<Real>(p.k3))) {
+          side_walls_(SideWallFriction<Real>::from(p.side_wall_friction, tank.width)) {
         criteria_.cfl = static_cast<Real>(p.cfl);
-        wave_speed_ = model_.elastic_wave_speed(bulk_density_);
+        wave_speed_ = law_.elastic_wave_speed(bulk_density_);
         w_dx_ = kernel_.W(static_cast<Real>(tank.dx));
         grid_ = tank_grid<Dim, Real>(tank, kernel_.support());
     }
@@ -109,10 +103,8 @@ public:
                 const double y = (static_cast<double>(j) + 0.5) * dx;
                 soil_.add(Vec<Dim, Real>{{static_cast<Real>(x), static_cast<Real>(y)}}, bulk_density_,
                           static_cast<Real>(static_cast<double>(bulk_density_) * dx * dx), id++);
-                const Tensor geo = model_.geostatic_stress(static_cast<Real>(s.column_height - y),
-                                                           static_cast<Real>(unit_weight));
-                state_.append(model_.regularise(geo, model_.friction_angle).stress, Real(0),
-                              static_cast<Real>(s.solid_fraction));
+                law_.append_at_rest(state_, static_cast<Real>(s.column_height - y),
+                                    static_cast<Real>(unit_weight));
             }
         // Tank walls: lattice points outside [0, L] x [0, H_wall] within wall_layers spacings.
         const int layers = tank_.wall_layers;
@@ -206,13 +198,9 @@ public:
         reset_history();
     }
 
-    /// Plastic strain back to 0 and the solid fraction to the initial packing: what the settling before the
-    /// release did to them is not part of the collapse.
-    void reset_history() {
-        std::fill(state_.plastic_strain.begin(), state_.plastic_strain.end(), Real(0));
-        std::fill(state_.solid_fraction.begin(), state_.solid_fraction.end(),
-                  static_cast<Real>(params_.solid_fraction));
-    }
+    /// The law's history back to its state at rest (ConstitutiveLaw::reset_history): what the settling before
+    /// the release did to the plastic strain and the solid fraction is not part of the collapse.
+    void reset_history() { law_.reset_history(state_); }
 
     /// Elastic CFL (P-wave speed) and force criteria.
     [[nodiscard]] Real stable_dt() const {
@@ -242,15 +230,13 @@ public:
     [[nodiscard]] const SoilState<Real>& state() const { return state_; }
     /// The phi of Eq. (10) for particle i: the state of Eq. (8), or its packing (soil.dilatancy_fraction).
     [[nodiscard]] Real dilatancy_fraction(std::size_t i) const {
-        return packing_dilatancy_
-                   ? dilatancy_.bounded_packing(soil_.rho[i] * inv_grain_density_, initial_packing_)
-                   : state_.solid_fraction[i];
+        return law_.dilatancy_fraction(state_, i, soil_.rho[i]);
     }
     [[nodiscard]] SoilState<Real>& state() { return state_; }
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
     /// The soil's cell list of the current step (valid after begin_step()).
     [[nodiscard]] const CellList<Dim, Real>& cells() const { return soil_cells_; }
-    [[nodiscard]] const DruckerPrager<Real>& model() const { return model_; }
+    [[nodiscard]] const Law& law() const { return law_; }
     [[nodiscard]] Real wave_speed() const { return wave_speed_; }
     [[nodiscard]] bool gate_in_place() const { return gate_in_place_; }
     /// Adds the soil's complete state to a checkpoint (checkpoint.hpp): soil and wall sets (the gate may
@@ -398,26 +384,8 @@ private:
     void update_stress(Real dt) {
         const std::size_t n = soil_.size();
 #pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
-        for (std::size_t i = 0; i < n; ++i) {
-            // Critical state: this particle's psi from its phi (Eq. 10), theta + psi in the yield function
-            // (Eq. 11), then phi relaxes towards phi_eq with the shear of the step (Eq. 8). With the rate
-            // option, theta and phi_eq are those at this particle's viscous number (viscous_rheology.hpp).
-            CriticalStateDilatancy<Real> dilatancy = dilatancy_;
-            Real theta = model_.friction_angle;
-            if (rate_dependent_) {
-                const Real iv = rheology_.viscous_number(strain_rate(L_[i]), state_.stress[i]);
-                theta = rheology_.friction_angle(theta, iv, dilatancy_.phi_eq);
-                dilatancy.phi_eq = ViscousRheology<Real>::critical_fraction(dilatancy_.phi_eq, iv);
-            }
-            const FlowAngles<Real> angles = critical_state_ ? dilatancy.angles(dilatancy_fraction(i), theta)
-                                                            : FlowAngles<Real>{theta, model_.dilatancy_angle};
-            const StressUpdate<Real> u = model_.update(state_.stress[i], L_[i], dt, angles);
-            state_.stress[i] = u.stress;
-            state_.plastic_strain[i] += u.plastic_shear_strain;
-            if (critical_state_)
-                state_.solid_fraction[i] =
-                    dilatancy.evolve(state_.solid_fraction[i], u.plastic_shear_strain / dt, dt);
-        }
+        for (std::size_t i = 0; i < n; ++i)
+            law_.compute_stress(state_, i, L_[i], soil_.rho[i], dt);
     }
 
     void update_forces() {
@@ -492,7 +460,7 @@ private:
     TankParameters tank_;
     SoilParameters params_;
     Kernel kernel_;
-    DruckerPrager<Real> model_;
+    Law law_;
     Vec<Dim, Real> gravity_;
     Real bulk_density_;
     Real buoyant_fraction_; ///< 1 - rho~_l / rho~_s when submerged (the effective stress carries the buoyant
@@ -502,12 +470,6 @@ private:
     Real basal_tan_;
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     SideWallFriction<Real> side_walls_; ///< the tank's side walls out of the plane (soil.side_wall_friction)
-    bool critical_state_;
-    bool rate_dependent_;            ///< soil.rate_dependence = viscous_number
-    ViscousRheology<Real> rheology_; ///< mu(I_v), phi_eq(I_v) (viscous_rheology.hpp)
-    bool packing_dilatancy_;         ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
-    Real initial_packing_, inv_grain_density_;
-    CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;
     TimeStepCriteria<Real> criteria_;
     CellGrid<Dim, Real> grid_;

@@ -80,7 +80,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granval::sph {
@@ -95,16 +97,22 @@ inline constexpr double kSubstepDragFraction = 0.5;
 /// It only picks between two sub-step counts that are both stable.
 inline constexpr double kSoilStepCost = 2.5;
 
-template <int Dim, class Real, class Kernel>
+/// Law: the skeleton's constitutive law (SoilSolver).
+template <int Dim, class Real, class Kernel, class Law = DruckerPragerSkeleton<Real>>
 class TwoFluidSolver {
 public:
     static_assert(Dim == 2, "the two-fluid solver is plane strain");
     using Set = ParticleSet<Dim, Real>;
     using Integrator = KickDriftKick<Dim, Real>;
 
-    explicit TwoFluidSolver(const SolverInputs& in)
+    /// The paper's skeleton law with the case's parameters.
+    explicit TwoFluidSolver(const SolverInputs& in) requires std::same_as<Law, DruckerPragerSkeleton<Real>>
+        : TwoFluidSolver(in, Law(skeleton_law_input<Real>(in.soil))) {}
+    /// Any skeleton law (ConstitutiveLaw).
+    TwoFluidSolver(const SolverInputs& in, Law law)
         : tank_(in.tank), water_params_(in.water), pore_(in.pore),
-          soil_(in.tank, in.soil), kernel_{static_cast<Real>(in.tank.smoothing_ratio * in.tank.dx)},
+          soil_(in.tank, in.soil, std::move(law)), kernel_{static_cast<Real>(in.tank.smoothing_ratio *
+                                                                             in.tank.dx)},
           eos_{static_cast<Real>(in.water.density), static_cast<Real>(in.water.sound_speed),
                static_cast<Real>(in.water.eos_gamma)},
           wcsph_{eos_, static_cast<Real>(in.water.dynamic_viscosity),
@@ -254,7 +262,7 @@ public:
     [[nodiscard]] const Set& wall() const { return soil_.wall(); }
     [[nodiscard]] const SoilState<Real>& state() const { return soil_.state(); }
     [[nodiscard]] SoilState<Real>& state() { return soil_.state(); }
-    [[nodiscard]] const SoilSolver<Dim, Real, Kernel>& soil_solver() const { return soil_; }
+    [[nodiscard]] const SoilSolver<Dim, Real, Kernel, Law>& soil_solver() const { return soil_; }
     [[nodiscard]] Set& water() { return water_; }
     [[nodiscard]] const Set& water() const { return water_; }
     [[nodiscard]] const Set& water_wall() const { return wall_; }
@@ -566,7 +574,7 @@ private:
     TankParameters tank_;
     WaterParameters water_params_;
     PoreCoupling pore_;
-    SoilSolver<Dim, Real, Kernel> soil_;
+    SoilSolver<Dim, Real, Kernel, Law> soil_;
     Kernel kernel_;
     TaitEquationOfState<Real> eos_;
     WcsphParameters<Real> wcsph_;
