@@ -2,6 +2,7 @@
 # the run loop (src/run.cpp) instantiates 2D in double and float.
 add_library(granval_sph
   src/case.cpp
+  src/case_schema.cpp
   src/solver_inputs.cpp
   src/output.cpp
   src/particle_snapshots.cpp
