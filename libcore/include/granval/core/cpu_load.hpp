@@ -4,10 +4,11 @@
 // An OpenMP team needs every one of its threads at each barrier. On a machine whose cores are shared with
 // other CPU-bound work, a thread that the scheduler has put aside holds the whole team for a time slice at
 // every barrier, and a two-fluid step has dozens of them: with one competing process on two cores, two
-// threads ran 23 to 100 times slower than one (docs/benchmarks.md, "Under load"). A run with the thread count
-// left to granval (sph.threads = 0) therefore uses only the cores the others leave free, and checks again as
-// it goes. The load is read from /proc/stat (Linux): the busy time of all cores (user, system, interrupts,
-// steal; niced work yields to a normal-priority run and is not counted) less this process's own CPU time.
+// threads ran the step 3.5-6 times slower than on a quiet machine (docs/benchmarks.md, "Under load"). A run
+// with the thread count left to granval (sph.threads = 0) therefore uses only the cores the others leave
+// free, and checks again as it goes. The load is read from /proc/stat (Linux): the busy time of all cores
+// (user, system, interrupts, steal; niced work yields to a normal-priority run and is not counted) less this
+// process's own CPU time.
 #include <optional>
 #include <string_view>
 
