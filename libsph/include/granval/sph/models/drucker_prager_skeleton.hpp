@@ -27,15 +27,16 @@
 
 namespace granval::sph {
 
-/// What the soil solver needs of a constitutive law: its state type (a struct of arrays with the stress
-/// first, as SoilState, so that the solver can reorder, save and restore it without knowing its fields), the
-/// state of a particle at rest, one stress step per particle, the elastic wave speed for the time step, and
-/// the state at release.
+/// What the soil solver needs of a constitutive law: its per-particle state, the state of a particle at rest,
+/// one stress step per particle, the elastic wave speed for the time step, the state at release and the phi
+/// of Eq. (10). The state is SoilState (stress, plastic strain, dilatancy state): the solver reorders, saves
+/// and restores it through SoilState's field lists, and the pore water reads its stress and solid fraction; a
+/// law with more state variables adds them there, where every one of those uses picks them up.
 template <class Law, class Real>
-concept ConstitutiveLaw = requires(const Law law, typename Law::State& state, std::size_t i,
-                                   const VelocityGradient<2, Real>& L, Real value) {
+concept ConstitutiveLaw = std::same_as<typename Law::State, SoilState<Real>> &&
+    requires(const Law law, typename Law::State& state, std::size_t i, const VelocityGradient<2, Real>& L,
+             Real value) {
     { law.elastic_wave_speed(value) } -> std::convertible_to<Real>;
-    { law.friction_angle() } -> std::convertible_to<Real>;
     law.append_at_rest(state, value, value);
     law.compute_stress(state, i, L, value, value);
     law.reset_history(state);
