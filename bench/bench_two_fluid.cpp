@@ -29,14 +29,6 @@ std::size_t moving_particles(const Solver& solver) {
 }
 
 template <class Solver>
-const auto& soil_of(const Solver& solver) {
-    if constexpr (requires { solver.soil_solver(); })
-        return solver.soil_solver();
-    else
-        return solver;
-}
-
-template <class Solver>
 void run(const granval::sph::CaseSpec& spec, int steps) {
     using Real = decltype(std::declval<Solver&>().step(1.0f));
     Solver solver(spec);
@@ -45,7 +37,6 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
     for (int i = 0; i < 20; ++i)
         solver.step(Real(1)); // warm-up, and past the release transient's first steps
     const double t_start = solver.time();
-    const long builds0 = soil_of(solver).neighbour_builds();
     const auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < steps; ++i)
         solver.step(Real(1));
@@ -63,8 +54,6 @@ void run(const granval::sph::CaseSpec& spec, int steps) {
     const double peak_kib = static_cast<double>(granval::bench::resident_kib("VmHWM:"));
     std::printf("peak resident memory %.0f MiB, %.0f bytes per particle\n", peak_kib / 1024.0,
                 peak_kib * 1024.0 / n);
-    std::printf("soil neighbour list: %ld builds in %d steps\n", soil_of(solver).neighbour_builds() - builds0,
-                steps);
     std::printf(
         "%s %s dx %.5g m: soil %zu water %zu (walls %zu + %zu not counted), %d threads, %d steps in %.2f s: "
         "%.3e particle-steps/s, mean dt %.3e s (soil sub-steps %d), %.0f s of wall time per simulated "

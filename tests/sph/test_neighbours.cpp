@@ -1,9 +1,8 @@
-#include "granval/sph/base/neighbour_list.hpp"
 #include "granval/sph/base/neighbours.hpp"
-#include "granval/sph/solvers/soil_state.hpp"
+
+#include <gtest/gtest.h>
 
 #include <algorithm>
-#include <gtest/gtest.h>
 #include <random>
 #include <set>
 
@@ -15,8 +14,7 @@ ParticleSet<2, double> random_set(std::size_t n, unsigned seed, double size) {
     std::uniform_real_distribution<double> u(0.0, size);
     ParticleSet<2, double> s;
     s.name = "test";
-    for (std::size_t i = 0; i < n; ++i)
-        s.add(Vec<2, double>{{u(rng), u(rng)}}, 1000.0, 1.0, static_cast<std::int64_t>(i));
+    for (std::size_t i = 0; i < n; ++i) s.add(Vec<2, double>{{u(rng), u(rng)}}, 1000.0, 1.0, static_cast<std::int64_t>(i));
     return s;
 }
 } // namespace
@@ -60,8 +58,7 @@ TEST(CellList, ReorderingKeepsEveryFieldWithItsParticle) {
         EXPECT_DOUBLE_EQ(s.x[0][i], x_of(s.id[i]));
     }
     // sorted by cell: cell index is non-decreasing along the arrays
-    for (std::size_t i = 1; i < s.size(); ++i)
-        EXPECT_LE(grid.index(s.position(i - 1)), grid.index(s.position(i)));
+    for (std::size_t i = 1; i < s.size(); ++i) EXPECT_LE(grid.index(s.position(i - 1)), grid.index(s.position(i)));
 }
 
 TEST(CellList, ParticleOutsideTheDomainIsANamedError) {
@@ -107,66 +104,4 @@ TEST(CellList, PairOnceVisitsEveryPairWithinTheSupportExactlyOnce) {
         EXPECT_EQ(visits, expected.size()) << "reach " << reach << ": a pair was visited twice";
         EXPECT_GT(expected.size(), 5000U);
     }
-}
-
-namespace {
-/// Ids of the partners of particle i in a neighbour list (the padding, i itself, once).
-std::set<std::int64_t> list_partners(const NeighbourList<2, double>& list, const ParticleSet<2, double>& s,
-                                     std::size_t i) {
-    std::set<std::int64_t> ids;
-    for (std::size_t k = list.row_begin(i); k < list.row_end(i); ++k)
-        ids.insert(s.id[static_cast<std::size_t>(list.partners()[k])]);
-    return ids;
-}
-} // namespace
-
-TEST(NeighbourList, HoldsEveryPairWithinTheSupportUntilAParticleMovesHalfTheSkin) {
-    const double support = 0.07, skin = 0.01;
-    ParticleSet<2, double> s = random_set(1500, 5, 1.0);
-    for (std::size_t i = 0; i < s.size(); ++i) { // away from the domain's edges, so moves stay inside
-        s.x[0][i] = 0.05 + 0.9 * s.x[0][i];
-        s.x[1][i] = 0.05 + 0.9 * s.x[1][i];
-    }
-    const CellGrid<2, double> grid(Vec<2, double>{{0.0, 0.0}}, Vec<2, double>{{1.0, 1.0}}, support);
-    CellList<2, double> cells;
-    cells.build(grid, s);
-    NeighbourList<2, double> list;
-    EXPECT_TRUE(list.stale(s));
-    list.build(cells, s, support, skin);
-    EXPECT_FALSE(list.stale(s));
-    // Every particle moves by just under skin / 2 in a random direction, and the set is re-sorted.
-    std::mt19937 rng(6);
-    std::uniform_real_distribution<double> angle(0.0, 6.283185307179586);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const double a = angle(rng);
-        s.x[0][i] += 0.499 * skin * std::cos(a);
-        s.x[1][i] += 0.499 * skin * std::sin(a);
-    }
-    const std::vector<std::int64_t> before = s.id;
-    cells.build(grid, s);
-    ASSERT_NE(before, s.id) << "the moves should reorder the set";
-    list.permute(old_index_by_id(before, s.id));
-    EXPECT_FALSE(list.stale(s));
-    for (std::size_t i = 0; i < s.size(); ++i) {
-        const std::set<std::int64_t> found = list_partners(list, s, i);
-        ASSERT_EQ((list.row_end(i) - list.row_begin(i)) % detail::kPairLanes<double>, 0u);
-        ASSERT_TRUE(std::is_sorted(list.partners() + list.row_begin(i), list.partners() + list.row_end(i)));
-        for (std::size_t j = 0; j < s.size(); ++j) {
-            if (norm2(s.position(i) - s.position(j)) < support * support) {
-                ASSERT_TRUE(found.count(s.id[j])) << "pair " << s.id[i] << ", " << s.id[j] << " missing";
-            }
-        }
-    }
-    // A list rebuilt from the reference positions (a resumed run) equals the one carried over.
-    NeighbourList<2, double> rebuilt;
-    const std::array<const double*, 2> ref{list.reference()[0].data(), list.reference()[1].data()};
-    rebuilt.build(cells, s, support, skin, &ref);
-    ASSERT_EQ(rebuilt.entries(), list.entries());
-    for (std::size_t i = 0; i < s.size(); ++i)
-        ASSERT_EQ(rebuilt.row_end(i), list.row_end(i));
-    EXPECT_TRUE(std::equal(list.partners(), list.partners() + list.entries(), rebuilt.partners()));
-    // One particle further than skin / 2 makes the list stale.
-    s.x[0][7] = list.reference()[0][7] + 0.502 * skin;
-    s.x[1][7] = list.reference()[1][7];
-    EXPECT_TRUE(list.stale(s));
 }

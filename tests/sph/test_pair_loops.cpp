@@ -188,7 +188,6 @@ struct SoilLoopFixture {
     ParticleSet<2, Real> soil, wall;
     CellGrid<2, Real> grid;
     CellList<2, Real> soil_cells, wall_cells;
-    NeighbourList<2, Real> soil_pairs;
     std::array<std::vector<Real>, 6> S, WS; ///< sxx, syy, sxy, rxx, ryy, rxy (walls: R = 0)
     std::vector<Real> on_floor;
 
@@ -219,7 +218,6 @@ struct SoilLoopFixture {
                                  Vec<2, Real>{{Real(0.3), Real(0.3)}}, Real(2) * kernel.h);
         soil_cells.build(grid, soil);
         wall_cells.build(grid, wall);
-        soil_pairs.build(soil_cells, soil, kernel.support(), Real(kNeighbourSkin) * kernel.support());
         for (std::size_t i = 0; i < soil.size(); ++i) {
             const double inv2 = 1.0 / (double(soil.rho[i]) * double(soil.rho[i]));
             S[0].push_back(Real(-2000 * (1 + 0.5 * u(rng)) * inv2));
@@ -250,7 +248,7 @@ struct SoilLoopFixture {
         std::array<std::vector<Real>, 4> out;
         for (auto& o : out)
             o.assign(soil.size(), Real(-7)); // overwritten, not added to
-        soil_momentum_rate(kernel, par, source(soil, S), soil.size(), soil_pairs, source(wall, WS),
+        soil_momentum_rate(kernel, par, source(soil, S), soil.size(), soil_cells, source(wall, WS),
                            wall.size(), on_floor.data(), wall_cells, out[0].data(), out[1].data(),
                            out[2].data(), out[3].data());
         return out;

@@ -17,10 +17,9 @@
 // (pair_blocks.hpp) replaced a simd reduction per range and its scalar remainder, which had made the soil's
 // momentum cost five times the water's per particle (two-fluid step 1.16x faster in float,
 // docs/benchmarks.md).
-#include "granval/sph/base/neighbour_list.hpp"
+#include "granval/sph/models/stress.hpp"
 #include "granval/sph/base/neighbours.hpp"
 #include "granval/sph/base/pair_blocks.hpp"
-#include "granval/sph/models/stress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,40 +27,6 @@
 #include <type_traits>
 
 namespace granval::sph {
-
-namespace detail {
-/// Candidate of lane l of a block: start + l (a cell range) or the l-th entry of a neighbour-list row
-/// (gathered through 32-bit indices).
-struct RangeLanes {
-    std::size_t start;
-    [[nodiscard]] std::size_t operator()(int l) const { return start + static_cast<std::size_t>(l); }
-};
-struct ListLanes {
-    const std::int32_t* row;
-    [[nodiscard]] std::int32_t operator()(int l) const { return row[l]; }
-};
-/// Calls block(lanes, first, last) for every lane block of particle i's row of a neighbour list (whole
-/// blocks: every lane active).
-template <int Dim, class Real, class Block>
-inline void for_each_candidate_block(const NeighbourList<Dim, Real>& list, std::size_t i,
-                                     const Vec<Dim, Real>&, std::size_t, Block&& block) {
-    constexpr int W = static_cast<int>(kPairLanes<Real>);
-    const std::int32_t* const idx = list.partners();
-    for (std::size_t k = list.row_begin(i), e = list.row_end(i); k < e; k += W)
-        block(ListLanes{idx + k}, std::integral_constant<int, W>{}, std::integral_constant<int, 0>{},
-              std::integral_constant<int, W>{});
-}
-/// The same over the candidate ranges of a cell list near position p (sets of n particles).
-template <int Dim, class Real, class Block>
-inline void for_each_candidate_block(const CellList<Dim, Real>& cells, std::size_t, const Vec<Dim, Real>& p,
-                                     std::size_t n, Block&& block) {
-    cells.for_each_range(p, [&](std::size_t b, std::size_t e) {
-        for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
-            block(RangeLanes{start}, lanes, first, last);
-        });
-    });
-}
-} // namespace detail
 
 /// Source arrays of the velocity gradient and continuity: positions, velocities (walls: the ghost velocity),
 /// mass and volume m / rho.
@@ -87,11 +52,10 @@ struct SoilMomentumParameters {
 };
 
 /// Velocity gradient L_i (into L_out) and continuity drho_i/dt (into drho_out) of the n soil particles, from
-/// the soil (its neighbour list soil_pairs, current for the soil's positions and order) and the wall_count
-/// walls (wall_cells).
-template <int Dim, class Real, class Kernel, class SoilPairs>
+/// the soil (cell list soil_cells) and the wall_count walls (wall_cells).
+template <int Dim, class Real, class Kernel>
 void soil_velocity_gradient_and_density_rate(const Kernel& kernel, const SoilKinematicSource<Real>& soil,
-                                             std::size_t n, const SoilPairs& soil_pairs,
+                                             std::size_t n, const CellList<Dim, Real>& soil_cells,
                                              const SoilKinematicSource<Real>& wall, std::size_t wall_count,
                                              const CellList<Dim, Real>& wall_cells,
                                              VelocityGradient<2, Real>* L_out, Real* drho_out) {
@@ -103,35 +67,40 @@ void soil_velocity_gradient_and_density_rate(const Kernel& kernel, const SoilKin
         const Real xi = soil.x[i], yi = soil.y[i], vxi = soil.vx[i], vyi = soil.vy[i];
         // lane sums of L (00, 01, 10, 11) and of drho (pair_blocks.hpp)
         alignas(64) Real s00[W] = {}, s01[W] = {}, s10[W] = {}, s11[W] = {}, sd[W] = {};
-        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity), lane l
-        // being candidate at(l); dv = v_j - v_i, grad_i W = F (x_i - x_j)
-        auto block = [&](auto at, auto lanes, auto first, auto last, const SoilKinematicSource<Real> src,
-                         Real* a00, Real* a01, Real* a10, Real* a11, Real* ad) {
+        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity);
+        // dv = v_j - v_i, grad_i W = F (x_i - x_j)
+        auto block = [&](auto lanes, std::size_t start, int first, int last,
+                         const SoilKinematicSource<Real> src, Real* a00, Real* a01, Real* a10, Real* a11,
+                         Real* ad) {
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const sm = src.m + start, *const svol = src.volume + start;
 #pragma omp simd
             for (int l = 0; l < decltype(lanes)::value; ++l) {
-                const auto j = at(l);
-                const Real dx = xi - src.x[j], dy = yi - src.y[j];
-                const Real dvx = src.vx[j] - vxi, dvy = src.vy[j] - vyi;
+                const Real dx = xi - sx[l], dy = yi - sy[l];
+                const Real dvx = svx[l] - vxi, dvy = svy[l] - vyi;
                 const Real F0 = kernel_at.F(std::sqrt(dx * dx + dy * dy));
                 const Real F = l >= first && l < last ? F0 : Real(0);
-                const Real vF = src.volume[j] * F;
+                const Real vF = svol[l] * F;
                 a00[l] += vF * dvx * dx;
                 a01[l] += vF * dvx * dy;
                 a10[l] += vF * dvy * dx;
                 a11[l] += vF * dvy * dy;
-                ad[l] -= src.m[j] * (dvx * dx + dvy * dy) * F;
+                ad[l] -= sm[l] * (dvx * dx + dvy * dy) * F;
             }
         };
-        detail::for_each_candidate_block(soil_pairs, i, Vec<Dim, Real>{{xi, yi}}, n,
-                                         [&](auto at, auto lanes, auto first, auto last) {
-                                             block(at, lanes, first, last, soil, s00, s01, s10, s11, sd);
-                                         });
-        wall_cells.for_each_range({{xi, yi}}, [&](std::size_t b, std::size_t e) {
-            detail::for_each_block<Real>(
-                b, e, wall_count, [&](auto lanes, std::size_t start, int first, int last) {
-                    block(detail::RangeLanes{start}, lanes, first, last, wall, s00, s01, s10, s11, sd);
-                });
-        });
+        const Vec<Dim, Real> pos{{xi, yi}};
+        auto visit = [&](const CellList<Dim, Real>& cells, std::size_t count,
+                         const SoilKinematicSource<Real>& src) {
+            cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+                detail::for_each_block<Real>(
+                    b, e, count, [&](auto lanes, std::size_t start, int first, int last) {
+                        block(lanes, start, first, last, src, s00, s01, s10, s11, sd);
+                    });
+            });
+        };
+        visit(soil_cells, n, soil);
+        visit(wall_cells, wall_count, wall);
         Real l00 = 0, l01 = 0, l10 = 0, l11 = 0, drho = 0;
         for (std::size_t l = 0; l < W; ++l) {
             l00 += s00[l];
@@ -151,14 +120,14 @@ void soil_velocity_gradient_and_density_rate(const Kernel& kernel, const SoilKin
 }
 
 /// The momentum's pair sum (artificial viscosity and stress included, no gravity) of the n soil particles
-/// into ax_out, ay_out, from the soil (its neighbour list soil_pairs, current for the soil's positions and
-/// order) and the wall_count walls (wall_cells); floor_x_out, floor_y_out get the share of it from the wall
-/// particles whose wall_on_floor is 1 (0 for the others), the floor force that coulomb_floor_friction
-/// completes (soil_wall_boundary.hpp).
-template <int Dim, class Real, class Kernel, class SoilPairs>
+/// into ax_out, ay_out, from the soil (soil_cells) and the wall_count walls (wall_cells); floor_x_out,
+/// floor_y_out get the share of it from the wall particles whose wall_on_floor is 1 (0 for the others), the
+/// floor force that coulomb_floor_friction completes (soil_wall_boundary.hpp).
+template <int Dim, class Real, class Kernel>
 void soil_momentum_rate(const Kernel& kernel, const SoilMomentumParameters<Real>& par,
-                        const SoilStressSource<Real>& soil, std::size_t n, const SoilPairs& soil_pairs,
-                        const SoilStressSource<Real>& wall, std::size_t wall_count, const Real* wall_on_floor,
+                        const SoilStressSource<Real>& soil, std::size_t n,
+                        const CellList<Dim, Real>& soil_cells, const SoilStressSource<Real>& wall,
+                        std::size_t wall_count, const Real* wall_on_floor,
                         const CellList<Dim, Real>& wall_cells, Real* ax_out, Real* ay_out, Real* floor_x_out,
                         Real* floor_y_out) {
     static_assert(Dim == 2, "the pair loops are written out for 2D");
@@ -175,44 +144,56 @@ void soil_momentum_rate(const Kernel& kernel, const SoilMomentumParameters<Real>
         const Real Rxx = soil.rxx[i], Ryy = soil.ryy[i], Rxy = soil.rxy[i];
         // lane sums of the force and of the floor's share of it (pair_blocks.hpp)
         alignas(64) Real acc_x[W] = {}, acc_y[W] = {}, acc_fx[W] = {}, acc_fy[W] = {};
-        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity), lane l
-        // being candidate at(l); with the walls' floor flags, also the floor's share of the force
-        auto block = [&](auto walls, auto at, auto lanes, auto first, auto last,
-                         const SoilStressSource<Real> src, const Real* on_floor, Real* sum_x, Real* sum_y,
+        // one block of candidates of one source set (v: the soil's, or the walls' ghost velocity); with the
+        // walls' floor flags, also the floor's share of the force
+        auto block = [&](auto walls, auto lanes, std::size_t start, int first, int last,
+                         const SoilStressSource<Real> src, const Real* floor_flags, Real* sum_x, Real* sum_y,
                          Real* sum_fx, Real* sum_fy) {
+            const Real *const sx = src.x + start, *const sy = src.y + start, *const svx = src.vx + start,
+                              *const svy = src.vy + start;
+            const Real *const sm = src.m + start, *const srho = src.rho + start;
+            const Real *const sxx = src.sxx + start, *const syy = src.syy + start,
+                              *const sxy = src.sxy + start;
+            const Real *const rxx = src.rxx + start, *const ryy = src.ryy + start,
+                              *const rxy = src.rxy + start;
+            // the floor flags exist for the walls only (the soil passes nullptr, never offset)
+            [[maybe_unused]] const Real* const on_floor =
+                decltype(walls)::value ? floor_flags + start : nullptr;
 #pragma omp simd
             for (int l = 0; l < decltype(lanes)::value; ++l) {
-                const auto j = at(l);
-                const Real dx = xi - src.x[j], dy = yi - src.y[j];
+                const Real dx = xi - sx[l], dy = yi - sy[l];
                 const Real r2 = dx * dx + dy * dy;
                 const Real r = std::sqrt(r2);
-                const Real vr = std::min(Real(0), (vxi - src.vx[j]) * dx + (vyi - src.vy[j]) * dy);
-                const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + src.rho[j]));
+                const Real vr = std::min(Real(0), (vxi - svx[l]) * dx + (vyi - svy[l]) * dy);
+                const Real pi = -two_alpha_c_h * vr / ((r2 + eta2) * (rhoi + srho[l]));
                 const Real f = kernel_at.W(r) * inv_wdx;
                 const Real f4 = (f * f) * (f * f);
-                const Real txx = Sxx + src.sxx[j] + f4 * (Rxx + src.rxx[j]) - pi;
-                const Real tyy = Syy + src.syy[j] + f4 * (Ryy + src.ryy[j]) - pi;
-                const Real txy = Sxy + src.sxy[j] + f4 * (Rxy + src.rxy[j]);
-                const Real mF0 = src.m[j] * kernel_at.F(r);
+                const Real txx = Sxx + sxx[l] + f4 * (Rxx + rxx[l]) - pi;
+                const Real tyy = Syy + syy[l] + f4 * (Ryy + ryy[l]) - pi;
+                const Real txy = Sxy + sxy[l] + f4 * (Rxy + rxy[l]);
+                const Real mF0 = sm[l] * kernel_at.F(r);
                 const Real mF = l >= first && l < last ? mF0 : Real(0);
                 const Real fx = mF * (txx * dx + txy * dy), fy = mF * (txy * dx + tyy * dy);
                 sum_x[l] += fx;
                 sum_y[l] += fy;
-                if constexpr (decltype(walls)::value) { // the floor flags exist for the walls only
-                    sum_fx[l] += on_floor[j] * fx;
-                    sum_fy[l] += on_floor[j] * fy;
+                if constexpr (decltype(walls)::value) {
+                    sum_fx[l] += on_floor[l] * fx;
+                    sum_fy[l] += on_floor[l] * fy;
                 }
             }
         };
-        detail::for_each_candidate_block(
-            soil_pairs, i, Vec<Dim, Real>{{xi, yi}}, n, [&](auto at, auto lanes, auto first, auto last) {
-                block(std::false_type{}, at, lanes, first, last, soil, nullptr, acc_x, acc_y, acc_fx, acc_fy);
+        const Vec<Dim, Real> pos{{xi, yi}};
+        soil_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
+            detail::for_each_block<Real>(b, e, n, [&](auto lanes, std::size_t start, int first, int last) {
+                block(std::false_type{}, lanes, start, first, last, soil, nullptr, acc_x, acc_y, acc_fx,
+                      acc_fy);
             });
-        wall_cells.for_each_range({{xi, yi}}, [&](std::size_t b, std::size_t e) {
+        });
+        wall_cells.for_each_range(pos, [&](std::size_t b, std::size_t e) {
             detail::for_each_block<Real>(b, e, wall_count,
                                          [&](auto lanes, std::size_t start, int first, int last) {
-                                             block(std::true_type{}, detail::RangeLanes{start}, lanes, first,
-                                                   last, wall, wall_on_floor, acc_x, acc_y, acc_fx, acc_fy);
+                                             block(std::true_type{}, lanes, start, first, last, wall,
+                                                   wall_on_floor, acc_x, acc_y, acc_fx, acc_fy);
                                          });
         });
         Real ax = 0, ay = 0, floor_x = 0, floor_y = 0;

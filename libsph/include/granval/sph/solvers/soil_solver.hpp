@@ -12,7 +12,6 @@
 // is completed to Coulomb friction where it resists a slip less (coulomb_floor_friction).
 #include "granval/core/error.hpp"
 #include "granval/sph/base/integrator.hpp"
-#include "granval/sph/base/neighbour_list.hpp"
 #include "granval/sph/base/neighbours.hpp"
 #include "granval/sph/base/time_step.hpp"
 #include "granval/sph/io/case.hpp"
@@ -68,9 +67,9 @@ public:
           side_walls_(SideWallFriction<Real>::from(c.soil.side_wall_friction, c.tank_width)),
           critical_state_(c.soil.dilatancy_model == DilatancyModel::critical_state),
           rate_dependent_(c.soil.rate_dependence == RateDependence::viscous_number),
-          rheology_(ViscousRheology<Real>::from(
-              static_cast<Real>(c.soil.rheology_delta_mu), static_cast<Real>(c.soil.rheology_i0),
-              static_cast<Real>(c.submerged() ? c.dynamic_viscosity : 0.0))),
+          rheology_(ViscousRheology<Real>::from(static_cast<Real>(c.soil.rheology_delta_mu),
+                                                static_cast<Real>(c.soil.rheology_i0),
+                                                static_cast<Real>(c.submerged() ? c.dynamic_viscosity : 0.0))),
           packing_dilatancy_(c.soil.dilatancy_fraction == DilatancyFraction::packing),
           initial_packing_(static_cast<Real>(c.soil.solid_fraction)),
           inv_grain_density_(static_cast<Real>(1.0 / c.soil.density)),
@@ -95,8 +94,7 @@ public:
         state_ = {};
         const SoilSpec& s = case_.soil;
         const double dx = case_.dx;
-        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 2,
-        // "Geostatic initial stress").
+        // Effective (skeleton) stress from the weight, buoyant when submerged (docs/models.md sec. 2, "Geostatic initial stress").
         const double unit_weight =
             s.density * s.solid_fraction * case_.gravity * static_cast<double>(buoyant_fraction_);
         const auto nx = static_cast<std::int64_t>(std::floor(s.column_length / dx + 1e-9));
@@ -138,7 +136,6 @@ public:
                 }
             gate_in_place_ = true;
         }
-        soil_pairs_.clear();
         build_soil_cells();
         wall_cells_.build(grid_, wall_);
         update_forces();
@@ -250,8 +247,6 @@ public:
     [[nodiscard]] const Kernel& kernel() const { return kernel_; }
     /// The soil's cell list of the current step (valid after begin_step()).
     [[nodiscard]] const CellList<Dim, Real>& cells() const { return soil_cells_; }
-    /// Builds of the soil's neighbour list so far in this process (the rest of the steps reused it).
-    [[nodiscard]] long neighbour_builds() const { return neighbour_builds_; }
     [[nodiscard]] const DruckerPrager<Real>& model() const { return model_; }
     [[nodiscard]] Real wave_speed() const { return wave_speed_; }
     [[nodiscard]] bool gate_in_place() const { return gate_in_place_; }
@@ -276,11 +271,6 @@ public:
         ck.fields["soil_gate"] = {gate_in_place_ ? 1.0 : 0.0, gate_lifting_ ? 1.0 : 0.0,
                                   static_cast<double>(gate_id0_)};
         ck.fields["soil_clock"] = {time_, static_cast<double>(steps_), static_cast<double>(last_dt_)};
-        // The neighbour list's reference positions: a resumed run rebuilds the same list and rebuilds it
-        // again at the same steps as an uninterrupted run (neighbour_list.hpp).
-        for (int d = 0; d < Dim; ++d)
-            ck.fields["soil_neighbour_x" + std::to_string(d)] =
-                std::vector<double>(soil_pairs_.reference()[d].begin(), soil_pairs_.reference()[d].end());
     }
 
     /// Restores what save() wrote; the next step() continues the run exactly (to round-off).
@@ -325,23 +315,12 @@ public:
         steps_ = static_cast<long>(clock[1]);
         last_dt_ = static_cast<Real>(clock[2]);
         step_dt_ = last_dt_;
-        // Without the reference positions (a checkpoint of an older version) the list is built from the
-        // restored positions: the run goes on, no longer bitwise equal to an uninterrupted one.
-        std::array<std::vector<Real>, Dim> reference;
-        bool have_reference = true;
-        for (int d = 0; d < Dim; ++d) {
-            const auto it = ck.fields.find("soil_neighbour_x" + std::to_string(d));
-            have_reference = have_reference && it != ck.fields.end() && it->second.size() == n;
-            if (have_reference) reference[d].assign(it->second.begin(), it->second.end());
-        }
-        soil_pairs_.clear();
-        build_soil_cells(have_reference ? &reference : nullptr);
+        build_soil_cells();
         wall_cells_.build(grid_, wall_);
     }
 
     /// Recomputes walls and accelerations after the state was edited (tests).
     void refresh() {
-        soil_pairs_.clear();
         build_soil_cells();
         update_forces();
     }
@@ -371,32 +350,16 @@ private:
             wall_cells_.build(grid_, wall_);
     }
 
-    /// Cell list of the soil; the stress and plastic strain follow the reordering through the ids, and so
-    /// does the neighbour list, rebuilt when a particle has moved more than half its skin (from the
-    /// reference positions `reference`, indexed as the soil before this call, when given: a restore).
-    void build_soil_cells(std::array<std::vector<Real>, Dim>* reference = nullptr) {
+    /// Cell list of the soil; the stress and plastic strain follow the reordering through the ids.
+    void build_soil_cells() {
         const std::vector<std::int64_t> before = soil_.id;
         soil_cells_.build(grid_, soil_);
-        if (before != soil_.id) {
-            const std::vector<std::size_t> from = old_index_by_id(before, soil_.id);
-            state_.for_each_array([&from](auto& a) { a = gathered(a, from); });
-            if (!external_a_[0].empty())
-                for (int d = 0; d < Dim; ++d)
-                    external_a_[d] = gathered(external_a_[d], from);
-            if (!soil_pairs_.empty()) soil_pairs_.permute(from);
-            if (reference)
-                for (int d = 0; d < Dim; ++d)
-                    (*reference)[d] = gathered((*reference)[d], from);
-        }
-        const Real support = kernel_.support(), skin = static_cast<Real>(kNeighbourSkin) * support;
-        if (reference) {
-            const std::array<const Real*, Dim> ref{(*reference)[0].data(), (*reference)[1].data()};
-            soil_pairs_.build(soil_cells_, soil_, support, skin, &ref);
-            ++neighbour_builds_;
-        } else if (soil_pairs_.stale(soil_)) {
-            soil_pairs_.build(soil_cells_, soil_, support, skin);
-            ++neighbour_builds_;
-        }
+        if (before == soil_.id) return;
+        const std::vector<std::size_t> from = old_index_by_id(before, soil_.id);
+        state_.for_each_array([&from](auto& a) { a = gathered(a, from); });
+        if (!external_a_[0].empty())
+            for (int d = 0; d < Dim; ++d)
+                external_a_[d] = gathered(external_a_[d], from);
     }
 
     void extrapolate_wall_state() {
@@ -425,7 +388,7 @@ private:
                                              soil_.v[1].data(), soil_.m.data(),    soil_volume_.data()};
         const SoilKinematicSource<Real> wall{wall_.x[0].data(),  wall_.x[1].data(), ghost_v_[0].data(),
                                              ghost_v_[1].data(), wall_.m.data(),    wall_volume_.data()};
-        soil_velocity_gradient_and_density_rate(kernel_, soil, n, soil_pairs_, wall, nw, wall_cells_,
+        soil_velocity_gradient_and_density_rate(kernel_, soil, n, soil_cells_, wall, nw, wall_cells_,
                                                 L_.data(), soil_.drho.data());
     }
 
@@ -504,7 +467,7 @@ private:
                                           sr[2].data(),    sr[3].data(),    sr[4].data(), sr[5].data()};
         };
         soil_momentum_rate(kernel_, {static_cast<Real>(case_.soil.artificial_viscosity), wave_speed_, w_dx_},
-                           source(soil_, soil_.v, soil_sr_), n, soil_pairs_,
+                           source(soil_, soil_.v, soil_sr_), n, soil_cells_,
                            source(wall_, ghost_v_, wall_sr_), wall_.size(), wall_floor_.data(), wall_cells_,
                            soil_.a[0].data(), soil_.a[1].data(), floor_f_[0].data(), floor_f_[1].data());
 #pragma omp parallel for schedule(static) if (n > kWallParallelThreshold)
@@ -536,9 +499,9 @@ private:
     Real floor_tan_; ///< Coulomb coefficient of the floor on each soil particle (floor_friction), 0 = none
     SideWallFriction<Real> side_walls_; ///< the tank's side walls out of the plane (soil.side_wall_friction)
     bool critical_state_;
-    bool rate_dependent_;            ///< soil.rate_dependence = viscous_number
+    bool rate_dependent_;           ///< soil.rate_dependence = viscous_number
     ViscousRheology<Real> rheology_; ///< mu(I_v), phi_eq(I_v) (viscous_rheology.hpp)
-    bool packing_dilatancy_;         ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
+    bool packing_dilatancy_; ///< psi from the packing rho / rho~_s, not from the state of Eq. (8)
     Real initial_packing_, inv_grain_density_;
     CriticalStateDilatancy<Real> dilatancy_;
     Real wave_speed_ = 0, w_dx_ = 1;
@@ -556,8 +519,6 @@ private:
     std::array<std::vector<Real>, 6> soil_sr_,
         wall_sr_; ///< sigma/rho^2 (xx, yy, xy) and R (xx, yy, xy), per step
     CellList<Dim, Real> soil_cells_, wall_cells_;
-    NeighbourList<Dim, Real> soil_pairs_; ///< the soil's pairs with itself, rebuilt as build_soil_cells says
-    long neighbour_builds_ = 0;
     std::int64_t gate_id0_ = 0;
     bool gate_in_place_ = false, gate_lifting_ = false;
     double time_ = 0.0;
