@@ -1,13 +1,12 @@
 #pragma once
 // Cell-linked neighbour search, built once per step and shared by every pair loop of that step.
-// A uniform grid of cells support / reach high and support / (reach kCellColumns) wide covers the domain;
-// each particle set is counting-sorted by cell (row-major cell index), so the particles of a cell are
-// contiguous and, in 2D, the 2 reach kCellColumns + 1 cells of a neighbouring row form ONE contiguous index
-// range. A pair loop visits 2 reach + 1 ranges per particle, streaming memory, and vectorises over each
-// range. reach = 1 (rows of one support) is the default: it examines 3 x 2.5 support^2 of candidates (with
-// kCellColumns = 2) against 6.25 support^2 for reach = 2, but in 3 ranges instead of 5, and the vectorised
-// loops run about twice as fast on the longer ranges (docs/benchmarks.md, "Figures behind constants in the
-// code"). Cost O(N) per build.
+// A uniform grid of cells of edge support / reach covers the domain; each particle set is counting-sorted by
+// cell (row-major cell index), so the particles of a cell are contiguous and, in 2D, the 2 reach + 1 cells
+// of a neighbouring row form ONE contiguous index range. A pair loop visits 2 reach + 1 ranges per particle,
+// streaming memory, and vectorises over each range. reach = 1 (cells of one support) is the default: it
+// examines 9 support^2 of candidates against 6.25 support^2 for reach = 2, but in 3 ranges instead of 5,
+// and the vectorised loops run about twice as fast on the longer ranges (docs/benchmarks.md, "Figures behind
+// constants in the code"). Cost O(N) per build.
 #include "granval/core/error.hpp"
 #include "granval/sph/base/particles.hpp"
 
@@ -20,36 +19,24 @@
 
 namespace granval::sph {
 
-/// Columns of cells per cell height: cells are support / reach high and 1 / kCellColumns of that wide, so a
-/// particle's candidates are the same 2 reach + 1 row ranges, each (2 reach kCellColumns + 1) / kCellColumns
-/// cell heights wide instead of 2 reach + 1: with 2 columns, 2.5 supports instead of 3, and a range of the
-/// two-fluid cases (about 14 candidates instead of 17) fits two lane blocks instead of three
-/// (pair_blocks.hpp; docs/benchmarks.md, "Figures behind constants in the code").
-inline constexpr int kCellColumns = 2;
-
 template <int Dim, class Real>
 class CellGrid {
 public:
     CellGrid() = default;
-    /// Covers [lo, hi] with cells of height >= support / reach and width >= support / (reach kCellColumns);
-    /// neighbours within `support` are found.
-    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1)
-        : lo_(lo), reach_(reach), reach_x_(reach * kCellColumns) {
+    /// Covers [lo, hi] with cells of edge >= support / reach; neighbours within `support` are found.
+    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1) : lo_(lo), reach_(reach) {
+        const Real cell_size = support / static_cast<Real>(reach);
         static_assert(Dim == 2, "the neighbour grid is implemented for 2D; 3D adds one loop level");
         cells_ = 1;
         for (int d = 0; d < Dim; ++d) {
-            const Real cell_size = support / static_cast<Real>(d == 0 ? reach_x_ : reach);
-            n_[d] = std::max<std::int64_t>(
-                1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size)) + 1);
+            n_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size)) + 1);
             inv_[d] = Real(1) / cell_size;
             cells_ *= n_[d];
         }
         hi_ = hi;
     }
     [[nodiscard]] std::int64_t cells() const { return cells_; }
-    /// Cell rows (y) and columns (x) within one support.
     [[nodiscard]] int reach() const { return reach_; }
-    [[nodiscard]] int reach_x() const { return reach_x_; }
     [[nodiscard]] std::int64_t extent(int d) const { return n_[d]; }
     [[nodiscard]] const Vec<Dim, Real>& lo() const { return lo_; }
     [[nodiscard]] const Vec<Dim, Real>& hi() const { return hi_; }
@@ -62,16 +49,14 @@ public:
         const auto c = static_cast<std::int64_t>((xd - lo_[d]) * inv_[d]);
         return std::clamp<std::int64_t>(c, 0, n_[d] - 1);
     }
-    [[nodiscard]] std::int64_t index(const Vec<Dim, Real>& p) const {
-        return coord(1, p[1]) * n_[0] + coord(0, p[0]);
-    }
+    [[nodiscard]] std::int64_t index(const Vec<Dim, Real>& p) const { return coord(1, p[1]) * n_[0] + coord(0, p[0]); }
 
 private:
     Vec<Dim, Real> lo_{}, hi_{};
     std::array<std::int64_t, Dim> n_{};
     std::array<Real, Dim> inv_{};
     std::int64_t cells_ = 0;
-    int reach_ = 1, reach_x_ = kCellColumns;
+    int reach_ = 1;
 };
 
 /// Cell offsets of one particle set on a grid: particles of cell c are [start[c], start[c+1]).
@@ -105,17 +90,14 @@ public:
                             std::to_string(grid.hi()[1]) + "] m (position non-finite or particle escaped)");
         }
         start_.assign(static_cast<std::size_t>(grid.cells()) + 1, 0);
-        for (std::size_t i = 0; i < n; ++i)
-            ++start_[static_cast<std::size_t>(cell_[i]) + 1];
-        for (std::size_t c = 1; c < start_.size(); ++c)
-            start_[c] += start_[c - 1];
+        for (std::size_t i = 0; i < n; ++i) ++start_[static_cast<std::size_t>(cell_[i]) + 1];
+        for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
         order_.resize(n);
         fill_.assign(start_.begin(), start_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             order_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_[i])]++)] = i;
         bool sorted = true;
-        for (std::size_t i = 0; i < n && sorted; ++i)
-            sorted = order_[i] == i;
+        for (std::size_t i = 0; i < n && sorted; ++i) sorted = order_[i] == i;
         if (!sorted) {
             permute(set);
             fill_.resize(n); // the cells in the new order, for for_each_pair_once
@@ -129,12 +111,9 @@ public:
     template <class F>
     void for_each_range(const Vec<Dim, Real>& p, F&& f) const {
         const std::int64_t cx = grid_->coord(0, p[0]), cy = grid_->coord(1, p[1]);
-        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach(),
-                           rx = grid_->reach_x();
-        const std::int64_t x0 = std::max<std::int64_t>(cx - rx, 0),
-                           x1 = std::min<std::int64_t>(cx + rx, nx - 1);
-        for (std::int64_t y = std::max<std::int64_t>(cy - r, 0); y <= std::min<std::int64_t>(cy + r, ny - 1);
-             ++y) {
+        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
+        const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0), x1 = std::min<std::int64_t>(cx + r, nx - 1);
+        for (std::int64_t y = std::max<std::int64_t>(cy - r, 0); y <= std::min<std::int64_t>(cy + r, ny - 1); ++y) {
             const auto b = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x0)]);
             const auto e = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x1 + 1)]);
             if (b < e) f(b, e);
@@ -147,9 +126,7 @@ public:
     }
 
     /// The grid of the last build().
-    [[nodiscard]] const CellGrid<Dim, Real>& grid() const {
-        return *grid_;
-    }
+    [[nodiscard]] const CellGrid<Dim, Real>& grid() const { return *grid_; }
     /// First particle of cell row y (cells are row-major, y in [0, extent(1)]): the particles of rows
     /// [y0, y1) are [row_begin(y0), row_begin(y1)).
     [[nodiscard]] std::size_t row_begin(std::int64_t y) const {
@@ -159,9 +136,8 @@ public:
     /// Visits every pair of the set within the support once, for pair loops that add each pair's term to
     /// both particles (Newton's third law by construction, half the pair evaluations of a gathering loop).
     /// Calls visit(i, partners) for every particle i; partners(f) calls f(b, e) for each of i's 1 + reach
-    /// contiguous ranges of partners j: the rest of its cell row, [i + 1, end of cell cx + rx), and cells
-    /// cx - rx .. cx + rx of each of the `reach` rows above, cx being i's cell of the last build() and rx
-    /// = reach kCellColumns.
+    /// contiguous ranges of partners j: the rest of its cell row, [i + 1, end of cell cx + reach), and cells
+    /// cx - reach .. cx + reach of each of the `reach` rows above, cx being i's cell of the last build().
     ///
     /// Called inside an `omp parallel` region it shares the rows among the threads: a row's pairs touch
     /// only that row and the `reach` rows above, so rows reach + 1 apart share no particle and run
@@ -173,8 +149,7 @@ public:
     /// branch some threads skip), and visit may write only the entries of i and of the partners it is given.
     template <class Visit>
     void for_each_pair_once(Visit&& visit) const {
-        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach(),
-                           rx = grid_->reach_x();
+        const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
         for (std::int64_t colour = 0; colour <= r; ++colour) {
 #pragma omp for schedule(dynamic, 1)
             for (std::int64_t y = colour; y < ny; y += r + 1) {
@@ -182,8 +157,8 @@ public:
                 const std::int64_t y1 = std::min<std::int64_t>(y + r, ny - 1);
                 for (std::size_t i = row_begin(y); i < row_end; ++i) {
                     const std::int64_t cx = cell_[i] - y * nx;
-                    const std::int64_t x0 = std::max<std::int64_t>(cx - rx, 0);
-                    const std::int64_t x1 = std::min<std::int64_t>(cx + rx, nx - 1);
+                    const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0);
+                    const std::int64_t x1 = std::min<std::int64_t>(cx + r, nx - 1);
                     visit(i, [&](auto&& f) {
                         const std::size_t own_end = cell_begin(y * nx + x1 + 1);
                         if (i + 1 < own_end) f(i + 1, own_end);
@@ -205,18 +180,15 @@ private:
             const std::size_t n = field.size();
             tmp.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-            for (std::size_t i = 0; i < n; ++i)
-                tmp[i] = field[order_[i]];
+            for (std::size_t i = 0; i < n; ++i) tmp[i] = field[order_[i]];
             field.swap(tmp); // the old array becomes the scratch of the next field of this type
         });
     }
 
     template <class T>
     std::vector<T>& scratch() {
-        if constexpr (std::is_same_v<T, Real>)
-            return scratch_real_;
-        else
-            return scratch_int_;
+        if constexpr (std::is_same_v<T, Real>) return scratch_real_;
+        else return scratch_int_;
     }
 
     const CellGrid<Dim, Real>* grid_ = nullptr;
