@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <string>
 #include <type_traits>
-#include <utility>
 #include <vector>
 
 namespace granval::sph {
@@ -25,14 +24,12 @@ class CellGrid {
 public:
     CellGrid() = default;
     /// Covers [lo, hi] with cells of edge >= support / reach; neighbours within `support` are found.
-    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1)
-        : lo_(lo), support_(support), reach_(reach) {
+    CellGrid(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real support, int reach = 1) : lo_(lo), reach_(reach) {
         const Real cell_size = support / static_cast<Real>(reach);
         static_assert(Dim == 2, "the neighbour grid is implemented for 2D; 3D adds one loop level");
         cells_ = 1;
         for (int d = 0; d < Dim; ++d) {
-            n_[d] = std::max<std::int64_t>(
-                1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size)) + 1);
+            n_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor((hi[d] - lo[d]) / cell_size)) + 1);
             inv_[d] = Real(1) / cell_size;
             cells_ *= n_[d];
         }
@@ -40,7 +37,6 @@ public:
     }
     [[nodiscard]] std::int64_t cells() const { return cells_; }
     [[nodiscard]] int reach() const { return reach_; }
-    [[nodiscard]] Real support() const { return support_; }
     [[nodiscard]] std::int64_t extent(int d) const { return n_[d]; }
     [[nodiscard]] const Vec<Dim, Real>& lo() const { return lo_; }
     [[nodiscard]] const Vec<Dim, Real>& hi() const { return hi_; }
@@ -53,16 +49,13 @@ public:
         const auto c = static_cast<std::int64_t>((xd - lo_[d]) * inv_[d]);
         return std::clamp<std::int64_t>(c, 0, n_[d] - 1);
     }
-    [[nodiscard]] std::int64_t index(const Vec<Dim, Real>& p) const {
-        return coord(1, p[1]) * n_[0] + coord(0, p[0]);
-    }
+    [[nodiscard]] std::int64_t index(const Vec<Dim, Real>& p) const { return coord(1, p[1]) * n_[0] + coord(0, p[0]); }
 
 private:
     Vec<Dim, Real> lo_{}, hi_{};
     std::array<std::int64_t, Dim> n_{};
     std::array<Real, Dim> inv_{};
     std::int64_t cells_ = 0;
-    Real support_ = 0;
     int reach_ = 1;
 };
 
@@ -97,30 +90,14 @@ public:
                             std::to_string(grid.hi()[1]) + "] m (position non-finite or particle escaped)");
         }
         start_.assign(static_cast<std::size_t>(grid.cells()) + 1, 0);
-        for (std::size_t i = 0; i < n; ++i)
-            ++start_[static_cast<std::size_t>(cell_[i]) + 1];
-        for (std::size_t c = 1; c < start_.size(); ++c)
-            start_[c] += start_[c - 1];
+        for (std::size_t i = 0; i < n; ++i) ++start_[static_cast<std::size_t>(cell_[i]) + 1];
+        for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
         order_.resize(n);
         fill_.assign(start_.begin(), start_.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
             order_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(cell_[i])]++)] = i;
-        // Within each cell by x (insertion sort, stable: a cell holds a few particles), so that a row
-        // range's candidates beyond one support in x are a prefix of its first cell and a suffix of its last.
-        const Real* const px = set.x[0].data();
-        for (std::size_t c = 0; c + 1 < start_.size(); ++c) {
-            const auto b = static_cast<std::size_t>(start_[c]), e = static_cast<std::size_t>(start_[c + 1]);
-            for (std::size_t k = b + 1; k < e; ++k) {
-                const std::size_t v = order_[k];
-                std::size_t m = k;
-                for (; m > b && px[order_[m - 1]] > px[v]; --m)
-                    order_[m] = order_[m - 1];
-                order_[m] = v;
-            }
-        }
         bool sorted = true;
-        for (std::size_t i = 0; i < n && sorted; ++i)
-            sorted = order_[i] == i;
+        for (std::size_t i = 0; i < n && sorted; ++i) sorted = order_[i] == i;
         if (!sorted) {
             permute(set);
             fill_.resize(n); // the cells in the new order, for for_each_pair_once
@@ -128,7 +105,6 @@ public:
                 fill_[i] = cell_[order_[i]];
             cell_.swap(fill_);
         }
-        x_.assign(set.x[0].begin(), set.x[0].end());
     }
 
     /// Calls f(begin, end) for each contiguous index range that holds the candidates near position p.
@@ -136,12 +112,10 @@ public:
     void for_each_range(const Vec<Dim, Real>& p, F&& f) const {
         const std::int64_t cx = grid_->coord(0, p[0]), cy = grid_->coord(1, p[1]);
         const std::int64_t nx = grid_->extent(0), ny = grid_->extent(1), r = grid_->reach();
-        const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0),
-                           x1 = std::min<std::int64_t>(cx + r, nx - 1);
-        const Real left = p[0] - grid_->support(), right = p[0] + grid_->support();
-        for (std::int64_t y = std::max<std::int64_t>(cy - r, 0); y <= std::min<std::int64_t>(cy + r, ny - 1);
-             ++y) {
-            const auto [b, e] = trimmed(y * nx + x0, y * nx + x1, cell_begin(y * nx + x0), left, right);
+        const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0), x1 = std::min<std::int64_t>(cx + r, nx - 1);
+        for (std::int64_t y = std::max<std::int64_t>(cy - r, 0); y <= std::min<std::int64_t>(cy + r, ny - 1); ++y) {
+            const auto b = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x0)]);
+            const auto e = static_cast<std::size_t>(start_[static_cast<std::size_t>(y * nx + x1 + 1)]);
             if (b < e) f(b, e);
         }
     }
@@ -152,9 +126,7 @@ public:
     }
 
     /// The grid of the last build().
-    [[nodiscard]] const CellGrid<Dim, Real>& grid() const {
-        return *grid_;
-    }
+    [[nodiscard]] const CellGrid<Dim, Real>& grid() const { return *grid_; }
     /// First particle of cell row y (cells are row-major, y in [0, extent(1)]): the particles of rows
     /// [y0, y1) are [row_begin(y0), row_begin(y1)).
     [[nodiscard]] std::size_t row_begin(std::int64_t y) const {
@@ -187,13 +159,11 @@ public:
                     const std::int64_t cx = cell_[i] - y * nx;
                     const std::int64_t x0 = std::max<std::int64_t>(cx - r, 0);
                     const std::int64_t x1 = std::min<std::int64_t>(cx + r, nx - 1);
-                    const Real left = x_[i] - grid_->support(), right = x_[i] + grid_->support();
                     visit(i, [&](auto&& f) {
-                        const auto [ob, oe] = trimmed(y * nx + x0, y * nx + x1, i + 1, left, right);
-                        if (ob < oe) f(ob, oe);
+                        const std::size_t own_end = cell_begin(y * nx + x1 + 1);
+                        if (i + 1 < own_end) f(i + 1, own_end);
                         for (std::int64_t yy = y + 1; yy <= y1; ++yy) {
-                            const auto [b, e] =
-                                trimmed(yy * nx + x0, yy * nx + x1, cell_begin(yy * nx + x0), left, right);
+                            const std::size_t b = cell_begin(yy * nx + x0), e = cell_begin(yy * nx + x1 + 1);
                             if (b < e) f(b, e);
                         }
                     });
@@ -203,21 +173,6 @@ public:
     }
 
 private:
-    /// The particles of cells c0 .. c1 of one row from `from` on, less those left of `left` in cell c0 and
-    /// right of `right` in cell c1 (cells are sorted by x): the row's candidates within one support in x.
-    [[nodiscard]] std::pair<std::size_t, std::size_t> trimmed(std::int64_t c0, std::int64_t c1,
-                                                              std::size_t from, Real left, Real right) const {
-        std::size_t b = from;
-        const std::size_t first_end = cell_begin(c0 + 1);
-        while (b < first_end && x_[b] < left)
-            ++b;
-        std::size_t e = cell_begin(c1 + 1);
-        const std::size_t last_begin = std::max(b, cell_begin(c1));
-        while (e > last_begin && x_[e - 1] > right)
-            --e;
-        return {b, e};
-    }
-
     void permute(ParticleSet<Dim, Real>& set) {
         set.for_each_field([&](auto& field) {
             using T = typename std::decay_t<decltype(field)>::value_type;
@@ -225,23 +180,19 @@ private:
             const std::size_t n = field.size();
             tmp.resize(n);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-            for (std::size_t i = 0; i < n; ++i)
-                tmp[i] = field[order_[i]];
+            for (std::size_t i = 0; i < n; ++i) tmp[i] = field[order_[i]];
             field.swap(tmp); // the old array becomes the scratch of the next field of this type
         });
     }
 
     template <class T>
     std::vector<T>& scratch() {
-        if constexpr (std::is_same_v<T, Real>)
-            return scratch_real_;
-        else
-            return scratch_int_;
+        if constexpr (std::is_same_v<T, Real>) return scratch_real_;
+        else return scratch_int_;
     }
 
     const CellGrid<Dim, Real>* grid_ = nullptr;
     std::vector<std::int64_t> cell_; ///< cell of each particle, in the sorted order once build() returns
-    std::vector<Real> x_;            ///< x of each particle at the last build(), in the sorted order
     std::vector<std::int64_t> start_;
     std::vector<std::int64_t> fill_; ///< build()'s scratch: next free slot per cell, then the sorted cells
     std::vector<std::size_t> order_;
