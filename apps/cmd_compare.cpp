@@ -27,6 +27,7 @@ std::pair<std::filesystem::path, double> parse_resolution(const std::string& tex
 
 void print_scores(const compare::Scores& s, const std::filesystem::path& out) {
     std::cout << "case " << s.case_name << ": " << s.verdict() << "\n";
+    if (!s.tolerance_note.empty()) std::cout << "  " << s.tolerance_note << "\n";
     for (const compare::ScoreEntry& e : s.scores) {
         if (!e.tolerance) continue;
         const auto p = e.pass();

@@ -3,10 +3,10 @@
 // data/validation/default.toml (a paper case at a coarse resolution against a bundled footage sample).
 #include "commands.hpp"
 #include "granval/compare/pipeline.hpp"
-#include "granval/study/process.hpp"
 #include "granval/core/atomic_file.hpp"
 #include "granval/core/error.hpp"
 #include "granval/core/schema.hpp"
+#include "granval/study/process.hpp"
 
 #include <iostream>
 #include <toml++/toml.h>
@@ -86,6 +86,9 @@ void add_validate_command(CLI::App& app) {
             if (a.dx == 0.0) a.dx = t["dx"].value_or(0.0);
             if (a.end_time == 0.0) a.end_time = t["end_time"].value_or(0.0);
             if (a.reports == "reports") a.reports = (root / "reports").string();
+            // The default job's own tolerances (what a render of the model itself can meet), when it
+            // gives them, instead of the case file's.
+            if (a.tolerances.empty() && t["validation"].as_table()) a.tolerances = file.string();
         }
         const std::string named_by = args->case_file.empty()
                                          ? " (named by data/validation/default.toml, the bundled "

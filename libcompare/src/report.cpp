@@ -254,6 +254,9 @@ std::string render_report_html(const ReportData& d) {
     if (auto it = s.reproducibility.find("footage_synthetic"); it != s.reproducibility.end())
         o << "<p class=\"note\"><strong>The footage is synthetic</strong> (" << svg::escape(it->second)
           << "): these scores compare the model with a rendered shape, not with an experiment.</p>\n";
+    if (!s.tolerance_note.empty())
+        o << "<p class=\"note\"><strong>What the verdict measures:</strong> " << svg::escape(s.tolerance_note)
+          << "</p>\n";
 
     o << "<h2 id=\"scores\">Scores</h2>\n" << scores_table(s);
 

@@ -86,6 +86,7 @@ Scores make_scores(const std::string& case_name, const Comparison& c, const Unce
     s.created_utc = utc_now();
     s.inputs = std::move(inputs);
     if (tol) s.tolerance_source = tol->source;
+    if (tol) s.tolerance_note = tol->note;
     if (tol) s.min_coverage = tol->min_coverage;
     for (const Scalar& m : c.scalars) {
         ScoreEntry e{m.key, m.value, m.unit, m.doc, std::nullopt, m.coverage};
@@ -180,6 +181,7 @@ Json to_json(const Scores& s) {
     j["created_utc"] = s.created_utc;
     j["verdict"] = s.verdict();
     j["tolerance_source"] = s.tolerance_source;
+    if (!s.tolerance_note.empty()) j["tolerance_note"] = s.tolerance_note;
     j["min_coverage"] = s.min_coverage;
     Json inputs = Json::array();
     for (const InputFile& f : s.inputs) {
@@ -224,6 +226,7 @@ Scores scores_from_json(const Json& j, const std::string& where) {
         s.case_name = j.at("case", where).string();
         s.created_utc = j.at("created_utc", where).string();
         s.tolerance_source = j.at("tolerance_source", where).string();
+        if (const Json* n = j.find("tolerance_note")) s.tolerance_note = n->string();
         if (const Json* m = j.find("min_coverage")) s.min_coverage = m->number();
         for (const Json& i : j.at("inputs", where).items())
             s.inputs.push_back(

@@ -12,13 +12,16 @@ namespace granval::compare {
 const std::vector<std::string>& judged_metrics() {
     static const std::vector<std::string> keys = [] {
         std::vector<std::string> k;
-        for (const config::JudgedMetric& j : config::judged_metric_definitions()) k.push_back(j.key);
+        for (const config::JudgedMetric& j : config::judged_metric_definitions())
+            k.push_back(j.key);
         return k;
     }();
     return keys;
 }
 
-void add_validation_keys(config::Schema& schema) { config::add_validation_keys(schema, true); }
+void add_validation_keys(config::Schema& schema) {
+    config::add_validation_keys(schema, true);
+}
 
 std::optional<double> Tolerances::tolerance(std::string_view metric) const {
     for (const auto& [k, v] : max)
@@ -64,6 +67,7 @@ Tolerances parse_tolerances(std::string_view text, const std::string& source) {
     t.profile_times = cfg.list("validation.profile_times");
     t.u_input = cfg.real("validation.u_input");
     t.min_coverage = cfg.real("validation.min_coverage");
+    t.note = cfg.string("validation.note");
     return t;
 }
 

@@ -42,6 +42,7 @@ runout_error_max = 0.01
 final_height_error_max = 0.5
 collapse_duration_error_max = 0.5
 profile_times = [0.0, 0.1, 0.5]
+note = "These tolerances judge a <test> fixture."
 )";
 
 // Writes an experiment and a simulation whose runout is 10 % long: the runout score fails, the rest pass.
@@ -154,6 +155,8 @@ TEST(Report, CompareWritesAJudgedReportThatParsesBack) {
         EXPECT_EQ(r.scores[i].tolerance, s.scores[i].tolerance);
     }
     EXPECT_EQ(r.verdict(), "fail");
+    EXPECT_EQ(s.tolerance_note, "These tolerances judge a <test> fixture.");
+    EXPECT_EQ(r.tolerance_note, s.tolerance_note);
     EXPECT_EQ(r.inputs.size(), 3u);
     EXPECT_EQ(r.inputs[0].sha256, granval::sha256_file(f.exp));
     EXPECT_FALSE(r.alignment.at("lag_fit").at("applied").boolean());
@@ -170,6 +173,8 @@ TEST(Report, CompareWritesAJudgedReportThatParsesBack) {
     EXPECT_NE(html.find("badge pass"), std::string::npos);
     EXPECT_NE(html.find("badge fail"), std::string::npos);
     EXPECT_NE(html.find("id=\"reproducibility\""), std::string::npos);
+    EXPECT_NE(html.find("What the verdict measures:</strong> These tolerances judge a &lt;test&gt; fixture."),
+              std::string::npos);
     EXPECT_NE(html.find(granval::sha256_file(f.exp)), std::string::npos);
     EXPECT_EQ(html.find("<script"), std::string::npos);
     EXPECT_EQ(html.find("src="), std::string::npos);

@@ -1,8 +1,8 @@
 #pragma once
 // The scores of one comparison as a struct and as scores.json (schema in docs/compare.md, "scores.json").
 #include "granval/compare/compare.hpp"
-#include "granval/core/json.hpp"
 #include "granval/compare/tolerances.hpp"
+#include "granval/core/json.hpp"
 
 #include <filesystem>
 #include <map>
@@ -36,11 +36,12 @@ struct Scores {
     std::string case_name;
     std::string created_utc;      ///< ISO 8601
     std::string tolerance_source; ///< empty: not judged
+    std::string tolerance_note;   ///< validation.note of the tolerance file (empty: none)
     std::vector<InputFile> inputs;
     std::vector<ScoreEntry> scores;
     double min_coverage = 0.0; ///< validation.min_coverage: a judged score below it makes "insufficient data"
-    Json alignment;   ///< grid, frames, H0, A0, flow directions, fitted lag (reported only)
-    Json uncertainty; ///< repeats, GCI per metric, V&V 20 per quantity
+    Json alignment;            ///< grid, frames, H0, A0, flow directions, fitted lag (reported only)
+    Json uncertainty;          ///< repeats, GCI per metric, V&V 20 per quantity
     std::map<std::string, std::string>
         reproducibility; ///< commit, build type, version, t0 method, calibration
     Json provenance;     ///< each series' free-text provenance

@@ -30,6 +30,7 @@ struct Tolerances {
     std::vector<double> profile_times; ///< s, validation.profile_times (empty: chosen automatically)
     double u_input = 0.0;              ///< -, validation.u_input
     double min_coverage = 0.8;         ///< -, validation.min_coverage
+    std::string note;                  ///< validation.note: what the tolerances judge, for the report
     [[nodiscard]] std::optional<double> tolerance(std::string_view metric) const;
 };
 
