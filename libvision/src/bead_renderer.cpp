@@ -82,8 +82,11 @@ void beads_under_profile(const std::function<double(double)>& h, double x_min, d
         const double phase = (l % 2 ? 0.5 : 0.0) * pitch;
         const double far = dir > 0 ? x_max - p.wall_x : p.wall_x - x_min;
         const auto count = static_cast<std::int64_t>(std::ceil(far / pitch)) + 1;
+        // A slid layer starts further out: its beads fill it back to the end wall, so the wall is not
+        // left bare behind the slide.
+        const auto first = -static_cast<std::int64_t>(std::ceil(std::abs(offset) / pitch));
         here.clear();
-        for (std::int64_t i = 0; i <= count; ++i) {
+        for (std::int64_t i = first; i <= count; ++i) {
             const std::uint32_t id = static_cast<std::uint32_t>(i * 131 + l) ^ (p.seed * 7919u);
             Bead b;
             b.r = r * (0.97 + 0.03 * unit_hash(i, l, p.seed + 2));
@@ -94,6 +97,7 @@ void beads_under_profile(const std::function<double(double)>& h, double x_min, d
             b.spin = 6.2832 * unit_hash(i, l, p.seed + 4);
             b.id = id;
             if (b.x < x_min - d || b.x > x_max + d) continue;
+            if ((b.x - p.wall_x) * dir < b.r - 0.05 * d) continue;        // inside the end wall
             if ((b.x - p.wall_x) * dir < b.r) b.x = p.wall_x + dir * b.r; // against the end wall
             if (std::isfinite(face) && (b.x + dir * b.r - face) * dir > 0) continue;
             if (b.y > h(b.x) - d / 6) continue;
