@@ -40,11 +40,14 @@ add_test(NAME vision_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inpu
          ${CMAKE_CURRENT_BINARY_DIR}/regression_bad_input)
 set_tests_properties(vision_bad_input PROPERTIES LABELS regression TIMEOUT 300)
 
-# The bundled sample footage (data/footage/dry_paper) still extracts to its truth.
-add_test(NAME vision_sample_dry_paper
+# The bundled sample footage (data/footage/synthetic_dry_loose, the default job's) still extracts to its truth.
+# Limits: the measured 2.63 px surface, 25.9 px front and 0.31 frame t0 RMSE (learned segmentation on 8 px beads:
+# the surface reads 2-3 px high, which moves the front of the one-bead-thick tail) plus a margin of about a third.
+add_test(NAME vision_sample_synthetic_dry_loose
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/extract_check.sh $<TARGET_FILE:granval> $<TARGET_FILE:vision_accuracy>
-          ${CMAKE_CURRENT_BINARY_DIR}/regression_sample_dry_paper ${PROJECT_SOURCE_DIR}/data/footage/dry_paper dry_paper.mp4)
-set_tests_properties(vision_sample_dry_paper PROPERTIES LABELS regression TIMEOUT 300)
+          ${CMAKE_CURRENT_BINARY_DIR}/regression_sample ${PROJECT_SOURCE_DIR}/data/footage/synthetic_dry_loose
+          synthetic_dry_loose.mp4 3.5 35 1)
+set_tests_properties(vision_sample_synthetic_dry_loose PROPERTIES LABELS regression TIMEOUT 300)
 
 add_test(NAME vision_calibrate
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_check.sh $<TARGET_FILE:granval> $<TARGET_FILE:vision_accuracy>
