@@ -15,7 +15,7 @@ if ! "$granval" validate --strict --reports "$work/reports" > "$work/validate.ou
 fi
 cat "$work/validate.out"
 grep -q '^case dry_loose: pass$' "$work/validate.out" || fail "default job: no 'case dry_loose: pass' line"
-[ "$(grep -c ' pass$' "$work/validate.out")" -eq 7 ] || fail "default job: not 7 judged scores passing"
+[ "$(grep -cE '^  [a-z_]+ +.*\(tolerance .*\) +pass$' "$work/validate.out")" -eq 7 ] || fail "default job: not 7 judged scores passing"
 report=$work/reports/dry_loose/index.html
 [ -f "$report" ] || fail "default job: $report missing"
 grep -q 'What the verdict measures:</strong>.*extraction error' "$report" ||
