@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -132,6 +133,18 @@ GrainClassifier::GrainClassifier(ClassifierKind kind, const cv::Mat& features, c
         };
         fit(gs, grains_);
         fit(bs, background_);
+        const auto fast = [](const Mixture& m, FastMixture& f) {
+            f.k = std::min(8, m.means.rows);
+            for (int c = 0; c < f.k; ++c) {
+                for (int j = 0; j < kFeatures; ++j) {
+                    f.means[c][j] = static_cast<float>(m.means.at<double>(c, j));
+                    f.half_inv_var[c][j] = static_cast<float>(0.5 * m.inv_var.at<double>(c, j));
+                }
+                f.log_norm[c] = static_cast<float>(m.log_norm.at<double>(c));
+            }
+        };
+        fast(grains_, fast_grains_);
+        fast(background_, fast_background_);
     } else {
         cv::Mat samples, labels;
         cv::vconcat(gs, bs, samples);
@@ -164,41 +177,70 @@ GrainClassifier::GrainClassifier(ClassifierKind kind, const cv::Mat& features, c
     separation_.background_samples = bi.size();
 }
 
-double GrainClassifier::log_likelihood(const Mixture& m, const float* x) const {
-    double best = -1e300;
-    double acc[8];
-    const int k = m.means.rows;
-    for (int c = 0; c < k; ++c) {
-        const double* mu = m.means.ptr<double>(c);
-        const double* iv = m.inv_var.ptr<double>(c);
-        double q = 0;
-        for (int f = 0; f < kFeatures; ++f) {
-            const double d = x[f] - mu[f];
-            q += d * d * iv[f];
-        }
-        acc[c] = m.log_norm.at<double>(c) - 0.5 * q;
-        best = std::max(best, acc[c]);
+void GrainClassifier::gmm_posterior(const float* x, int n, bool raw, float* p) const {
+    constexpr int kBlock = 128;
+    float xs[kFeatures][kBlock], acc[8][kBlock], best[kBlock], ll[2][kBlock];
+    float shift[kFeatures], scale[kFeatures];
+    for (int f = 0; f < kFeatures; ++f) {
+        shift[f] = raw ? static_cast<float>(shift_[f]) : 0.0f;
+        scale[f] = raw ? static_cast<float>(scale_[f]) : 1.0f;
     }
-    double sum = 0;
-    for (int c = 0; c < k; ++c)
-        sum += std::exp(acc[c] - best);
-    return best + std::log(sum);
+    for (int s0 = 0; s0 < n; s0 += kBlock) {
+        const int m = std::min(kBlock, n - s0);
+        const float* in = x + static_cast<std::ptrdiff_t>(s0) * kFeatures;
+        for (int i = 0; i < m; ++i)
+            for (int f = 0; f < kFeatures; ++f)
+                xs[f][i] = (in[i * kFeatures + f] - shift[f]) * scale[f];
+        for (int which = 0; which < 2; ++which) {
+            const FastMixture& g = which == 0 ? fast_grains_ : fast_background_;
+            for (int c = 0; c < g.k; ++c) {
+                float* a = acc[c];
+                for (int i = 0; i < m; ++i)
+                    a[i] = g.log_norm[c];
+                for (int f = 0; f < kFeatures; ++f) {
+                    const float mu = g.means[c][f], h = g.half_inv_var[c][f];
+                    const float* xf = xs[f];
+                    for (int i = 0; i < m; ++i) {
+                        const float d = xf[i] - mu;
+                        a[i] -= d * d * h;
+                    }
+                }
+            }
+            // log sum_c exp(acc_c), about the largest term.
+            for (int i = 0; i < m; ++i)
+                best[i] = acc[0][i];
+            for (int c = 1; c < g.k; ++c)
+                for (int i = 0; i < m; ++i)
+                    best[i] = std::max(best[i], acc[c][i]);
+            for (int c = 0; c < g.k; ++c) {
+                for (int i = 0; i < m; ++i)
+                    acc[c][i] -= best[i];
+                cv::hal::exp32f(acc[c], acc[c], m);
+            }
+            float* l = ll[which];
+            for (int i = 0; i < m; ++i)
+                l[i] = acc[0][i];
+            for (int c = 1; c < g.k; ++c)
+                for (int i = 0; i < m; ++i)
+                    l[i] += acc[c][i];
+            cv::hal::log32f(l, l, m);
+            for (int i = 0; i < m; ++i)
+                l[i] += best[i];
+        }
+        // p = 1 / (1 + exp(log p_b - log p_g)), the difference clamped to +-30.
+        for (int i = 0; i < m; ++i)
+            ll[0][i] = std::clamp(ll[1][i] - ll[0][i], -30.0f, 30.0f);
+        cv::hal::exp32f(ll[0], ll[0], m);
+        for (int i = 0; i < m; ++i)
+            p[s0 + i] = 1.0f / (1.0f + ll[0][i]);
+    }
 }
 
 void GrainClassifier::probability_of(const cv::Mat& samples, cv::Mat& p) const {
     p.create(samples.rows, 1, CV_32F);
     if (kind_ == ClassifierKind::gmm) {
-        cv::parallel_for_(cv::Range(0, samples.rows), [&](const cv::Range& r) {
-            float x[kFeatures];
-            for (int i = r.start; i < r.end; ++i) {
-                const float* s = samples.ptr<float>(i);
-                for (int f = 0; f < kFeatures; ++f)
-                    x[f] = s[f];
-                const double d =
-                    std::clamp(log_likelihood(background_, x) - log_likelihood(grains_, x), -30.0, 30.0);
-                p.at<float>(i) = static_cast<float>(1.0 / (1.0 + std::exp(d)));
-            }
-        });
+        const cv::Mat s = samples.isContinuous() ? samples : samples.clone();
+        gmm_posterior(s.ptr<float>(), s.rows, false, p.ptr<float>());
         return;
     }
     cv::Mat votes;
@@ -213,6 +255,15 @@ void GrainClassifier::probability_of(const cv::Mat& samples, cv::Mat& p) const {
 }
 
 void GrainClassifier::probability(const cv::Mat& features, cv::Mat& p) const {
+    if (kind_ == ClassifierKind::gmm) {
+        // Row by row, standardised on the fly; rows in parallel.
+        p.create(features.size(), CV_32F);
+        cv::parallel_for_(cv::Range(0, features.rows), [&](const cv::Range& r) {
+            for (int i = r.start; i < r.end; ++i)
+                gmm_posterior(features.ptr<float>(i), features.cols, true, p.ptr<float>(i));
+        });
+        return;
+    }
     const int n = static_cast<int>(features.total());
     cv::Mat rows = features.reshape(1, n).clone();
     for (int i = 0; i < n; ++i) {

@@ -74,7 +74,7 @@ void Rectifier::rectify(const cv::Mat& bgr, cv::Mat& grey) const {
 
 void Rectifier::rectify_colour(const cv::Mat& bgr, cv::Mat& out) const {
     if (crop_)
-        bgr(roi_).copyTo(out);
+        out = bgr(roi_);
     else
         cv::remap(bgr, out, map_fast1_, map_fast2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
 }

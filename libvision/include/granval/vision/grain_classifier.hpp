@@ -50,12 +50,20 @@ private:
         cv::Mat means, inv_var; // k x 6, CV_64F
         cv::Mat log_norm;       // k x 1: log weight - 0.5 log det - const
     };
-    [[nodiscard]] double log_likelihood(const Mixture& m, const float* x) const;
-    void probability_of(const cv::Mat& samples, cv::Mat& p) const; // N x 6 -> N x 1
+    /// The same mixture in float, for the per-pixel evaluation.
+    struct FastMixture {
+        int k = 0;
+        float means[8][6] = {}, half_inv_var[8][6] = {}, log_norm[8] = {};
+    };
+    /// Grain posterior of n pixels whose six features are interleaved in x; standardised first when
+    /// `raw`. Vectorised over the pixels (OpenCV's SIMD exp and log).
+    void gmm_posterior(const float* x, int n, bool raw, float* p) const;
+    void probability_of(const cv::Mat& samples, cv::Mat& p) const; // N x 6 (standardised) -> N x 1
 
     ClassifierKind kind_;
     cv::Vec<double, 6> shift_, scale_; // standardisation of the features
     Mixture grains_, background_;
+    FastMixture fast_grains_, fast_background_;
     cv::Ptr<cv::ml::RTrees> forest_;
     Separation separation_;
 };

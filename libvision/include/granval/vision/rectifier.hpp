@@ -16,7 +16,8 @@ public:
 
     /// Grey rectified view of a BGR frame (8 bit, rows() x cols()).
     void rectify(const cv::Mat& bgr, cv::Mat& grey) const;
-    /// Colour (BGR) rectified view of a BGR frame.
+    /// Colour (BGR) rectified view of a BGR frame. Where the grid is a crop of the frame, `out` shares the
+    /// frame's pixels (no copy): it is valid while `bgr` is.
     void rectify_colour(const cv::Mat& bgr, cv::Mat& out) const;
 
     [[nodiscard]] int cols() const { return cols_; }
