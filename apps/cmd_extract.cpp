@@ -16,7 +16,7 @@ void add_extract_command(CLI::App& app) {
         std::string video, calibration, out, overlay, csv;
         std::vector<std::string> overrides;
         std::string t0 = "";
-        int every = 1;
+        int every = 1, overlay_width = vision::ExtractOptions{}.overlay_width, overlay_every = 1;
         bool strict = false;
     };
     auto args = std::make_shared<Args>();
@@ -26,6 +26,14 @@ void add_extract_command(CLI::App& app) {
     cmd->add_option("--out", args->out, "profile series to write (HDF5)")->required();
     cmd->add_option("--overlay", args->overlay,
                     "QA video with the surface, front and release drawn (.avi or .mp4)");
+    cmd->add_option("--overlay-width", args->overlay_width,
+                    "px: overlay frames wider than this are drawn scaled down to it")
+        ->capture_default_str()
+        ->check(CLI::Range(64, 100000));
+    cmd->add_option("--overlay-every", args->overlay_every,
+                    "draw every n-th frame into the overlay (and the release frame)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--csv", args->csv, "also write the series as CSV");
     cmd->add_option(
         "--t0", args->t0,
@@ -42,6 +50,8 @@ void add_extract_command(CLI::App& app) {
         opt.video = args->video;
         if (!args->overlay.empty()) opt.overlay = args->overlay;
         opt.every = args->every;
+        opt.overlay_width = args->overlay_width;
+        opt.overlay_every = args->overlay_every;
         opt.strict = args->strict;
         if (args->t0 == "auto") {
             opt.detect_t0 = true;

@@ -130,7 +130,13 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
     const SurfaceLocator locator(set, grid.mask());
 
     std::unique_ptr<OverlayWriter> overlay;
-    if (opt.overlay) overlay = std::make_unique<OverlayWriter>(*opt.overlay, src.fps(), src.frame_size());
+    if (opt.overlay && (opt.overlay_width < 64 || opt.overlay_every < 1))
+        throw Error("overlay '" + opt.overlay->string() + "': width " + std::to_string(opt.overlay_width) +
+                    " px and every " + std::to_string(opt.overlay_every) +
+                    " frames; expected a width >= 64 px and every >= 1");
+    if (opt.overlay)
+        overlay = std::make_unique<OverlayWriter>(*opt.overlay, src.fps() / opt.overlay_every,
+                                                  src.frame_size(), opt.overlay_width);
 
     std::vector<double> runout; // per frame: distance of the front from the gate, m (NaN: no pile)
     TemporalFilter filter(set.temporal_window, grid.dy(), [&](ProfileFrame&& f) {
@@ -181,11 +187,11 @@ ExtractResult extract_profiles(const Calibration& cal, const ExtractOptions& opt
             pf.confidence[c] = s.confidence;
             rows[c] = s.found ? (s.grains ? s.row : grid.rows() - 1.0) : nan;
         }
-        if (overlay && bgr) {
+        const bool marker = overlay && bgr && !live_released && res.change.back() > live_threshold;
+        live_released = live_released || marker;
+        if (overlay && bgr && (marker || index % opt.overlay_every == 0)) {
             const double fx = front_position(out.x, pf.h.data(), set.front_min_height, cal.flow_direction,
                                              set.front_max_gap);
-            const bool marker = !live_released && res.change.back() > live_threshold;
-            live_released = live_released || marker;
             std::ostringstream label;
             label << "frame " << index << "  t = " << src.time_of(index) << " s"
                   << (live_released ? "  released" : "");

@@ -21,7 +21,9 @@ namespace granval::vision {
 struct ExtractOptions {
     std::filesystem::path video;
     std::optional<std::filesystem::path> overlay; ///< QA video (MPEG-4 part 2 in .avi or .mp4)
-    int every = 1;                                ///< keep every n-th frame in the result
+    int overlay_width = 960; ///< px: overlay frames wider than this are drawn scaled down to it
+    int overlay_every = 1;   ///< draw every n-th frame into the overlay (and the release frame)
+    int every = 1;           ///< keep every n-th frame in the result
     /// s, release in video time (any sign: negative is before the first frame); unset: release.t0 when the
     /// calibration gives it, else detected. detect_t0 forces the detection ("--t0 auto").
     std::optional<double> t0;
