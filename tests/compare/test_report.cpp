@@ -6,8 +6,8 @@
 #include "granval/compare/svg.hpp"
 #include "granval/compare/tolerances.hpp"
 #include "granval/core/error.hpp"
-#include "granval/core/hash.hpp"
 #include "granval/core/h5.hpp"
+#include "granval/core/hash.hpp"
 #include "synthetic.hpp"
 #include "test_util.hpp"
 
@@ -245,7 +245,7 @@ TEST(Tolerances, AResolvedCaseThatSetNoneIsComparedUnjudged) {
     // that gives them.
     Fixture f("resolved_nan");
     std::ofstream(f.dir / "case.resolved.toml") << "[case]\nname = \"dambreak\"\n[validation]\n"
-                                                 << "nrmse_h_max = nan\narea_error_max = nan\niou_max = nan\n";
+                                                << "nrmse_h_max = nan\narea_error_max = nan\niou_max = nan\n";
     ComparisonRequest rq;
     rq.experiment = f.exp;
     rq.simulation = f.sim;
