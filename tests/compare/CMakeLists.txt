@@ -17,8 +17,9 @@ add_test(NAME validate_sweep_regression
 set_tests_properties(validate_sweep_regression PROPERTIES LABELS regression TIMEOUT 300)
 
 # The default job (`granval validate` with no argument, the README's first command) passes its own
-# tolerances and says in its report what the verdict measures.
+# tolerances and says in its report what the verdict measures. About 90 s on two free cores (simulate at
+# dx = 4 mm, then extract); the timeout leaves room for a shared machine, where it took over 600 s.
 add_test(NAME default_job_regression
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/regression_default_job.sh $<TARGET_FILE:granval> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/regression-default-job)
-set_tests_properties(default_job_regression PROPERTIES LABELS regression TIMEOUT 600)
+set_tests_properties(default_job_regression PROPERTIES LABELS regression TIMEOUT 900)
