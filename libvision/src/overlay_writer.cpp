@@ -13,9 +13,9 @@ OverlayWriter::OverlayWriter(const std::filesystem::path& path, double fps, cv::
     // blocks is several times faster than at a fractional factor, which cost more than the encoding saved.
     factor_ = std::max(1, (frame.width + max_width - 1) / max_width);
     out_size_ = cv::Size((frame.width / factor_) & ~1, (frame.height / factor_) & ~1);
-    // MPEG-4 part 2 (FFmpeg's mpeg4 encoder) in either container: encoding was most of the overlay's cost,
-    // and MJPEG (FFmpeg's or OpenCV's encoder) took three times as long per frame as this one
-    // (docs/benchmarks.md, "libvision").
+    // MPEG-4 part 2 (FFmpeg's mpeg4 encoder) in either container: encoding was most of the overlay's cost;
+    // with MJPEG (FFmpeg's or OpenCV's encoder) the overlay cost 2.0-2.4x the plain extraction against 1.9x
+    // with this one, at the clip's size and on the extraction's thread (docs/benchmarks.md, "The QA overlay").
     const bool avi = path.extension() == ".avi";
     const int fourcc =
         avi ? cv::VideoWriter::fourcc('F', 'M', 'P', '4') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
