@@ -19,6 +19,7 @@ failed=()
 trials=0
 
 # trial NAME EXIT FRAGMENT [absent:FILE|present:FILE|readable:FILE ...] -- COMMAND...
+#   (killed after trial_timeout seconds, 300 unless set for the call)
 #   EXIT: the exit code wanted; FRAGMENT: a fixed string the output (stdout + stderr) must contain ('' for any).
 #   absent:F must not exist afterwards; present:F must; readable:F must be a profile series that reads back.
 trial() {
@@ -29,7 +30,7 @@ trial() {
     shift
     trials=$((trials + 1))
     local log=$scratch/$name.log
-    timeout 300 "$@" >"$log" 2>&1
+    timeout "${trial_timeout:-300}" "$@" >"$log" 2>&1
     local rc=$? why=""
     [[ $rc -eq $want ]] || why="exit $rc, wanted $want"
     if [[ -z $why && -n $fragment ]] && ! grep -qF -- "$fragment" "$log"; then why="no '$fragment' in the output"; fi
@@ -173,27 +174,61 @@ grep -q "frame_width = 640" "$v/ok.toml" 2>/dev/null ||
     { failed+=("homography_ok: the frame size is not recorded"); echo "FAIL homography_ok: frame size"; }
 
 if ((full)); then
-    # --- the slower trials: Ctrl-C and resume, a checkpoint that cannot be written, larger clips --------
-    trial interrupt_then_resume_setup 0 "" -- "$granval" simulate "$db" --out "$d/whole" --dx 0.003 --end-time 0.3 \
-        --quiet --set output.particles=false
-    "$granval" simulate "$db" --out "$d/cut" --dx 0.003 --end-time 0.3 --quiet --set output.particles=false &
-    pid=$!
-    sleep 2
-    kill -INT $pid
-    wait $pid
-    rc=$?
-    trials=$((trials + 1))
-    if [[ $rc -eq 130 ]]; then
-        trial interrupt_resume 0 "" readable:$d/cut/profiles.h5 absent:$d/cut/checkpoint.h5 -- \
-            "$granval" simulate "$db" --out "$d/cut" --dx 0.003 --end-time 0.3 --quiet --set output.particles=false --resume
-        cmp -s "$d/whole/diagnostics.csv" "$d/cut/diagnostics.csv" ||
-            echo "note interrupt_resume: diagnostics differ in the last digits (wall time column)"
-    elif [[ $rc -ne 0 ]]; then
-        failed+=("interrupt: exit $rc after SIGINT, wanted 130"); echo "FAIL interrupt: exit $rc"
-    fi
-    trial interrupt_no_room 2 "" absent:$d/g/checkpoint.h5 -- bash -c \
-        "ulimit -f 32; '$granval' simulate '$db' --out '$d/g' --dx 0.003 --end-time 0.3 --quiet \
-         --set output.particles=false & p=\$!; sleep 2; kill -INT \$p; wait \$p"
+    # --- the slower trials: Ctrl-C and resume, checkpoints that cannot be written, a truncated clip --------
+    # A run of about 2.4e6 particle-steps: half a second on two quiet cores, many minutes on a loaded machine.
+    long_timeout=1800
+    # sigint.sh READY DELAY CMD...: runs CMD, sends it SIGINT DELAY seconds after the file READY exists, and
+    # exits with CMD's code. A run that ends before the signal exits 0, and a trial that wanted 130 fails.
+    cat >"$scratch/sigint.sh" <<'EOF2'
+ready=$1 delay=$2
+shift 2
+"$@" &
+p=$!
+for ((i = 0; i < 3000; i++)); do [[ -e $ready ]] && break; kill -0 $p 2>/dev/null || break; sleep 0.1; done
+sleep "$delay"
+kill -INT $p 2>/dev/null
+wait $p
+EOF2
+    long=(simulate "$db" --dx 0.003 --end-time 0.3 --quiet --set output.particles=false)
+    often=(--set output.checkpoint_interval=0.05) # a periodic checkpoint every 0.05 s of wall time
+    trial_timeout=$long_timeout trial uninterrupted 0 "" readable:$d/whole/profiles.h5 -- \
+        "$granval" "${long[@]}" --out "$d/whole"
+    # Ctrl-C in the middle of a run (right after its first periodic checkpoint): exit 130 with a checkpoint,
+    # the outputs so far, and run.json saying they are an interrupted run's.
+    trial interrupt 130 "checkpoint written, continue with --resume" present:$d/cut/checkpoint.h5 -- \
+        bash "$scratch/sigint.sh" "$d/cut/checkpoint.h5" 0 "$granval" "${long[@]}" "${often[@]}" --out "$d/cut"
+    grep -q '"status": "interrupted"' "$d/cut/run.json" 2>/dev/null ||
+        { failed+=("interrupt: run.json does not say interrupted"); echo "FAIL interrupt: run.json status"; }
+    # A checkpoint, once written, survives a failed write after it. Resumed under a file-size limit below the
+    # checkpoint's size, the next checkpoint cannot be written: periodic (the run stops with an error) or
+    # on Ctrl-C (the error says --resume continues from the previous one). The old one stays, unchanged.
+    kept=$(cksum <"$d/cut/checkpoint.h5" 2>/dev/null)
+    blocks=$(($(stat -c %s "$d/cut/checkpoint.h5" 2>/dev/null || echo 2048) / 2048))
+    trial checkpoint_fails_periodic 2 "checkpoint.h5 at t = " present:$d/cut/checkpoint.h5 -- \
+        bash -c "ulimit -f $blocks; exec '$granval' ${long[*]@Q} ${often[*]@Q} --out '$d/cut' --resume"
+    [[ $(cksum <"$d/cut/checkpoint.h5" 2>/dev/null) == "$kept" ]] ||
+        { failed+=("checkpoint_fails_periodic: the kept checkpoint changed"); echo "FAIL checkpoint_fails_periodic: checkpoint changed"; }
+    rm -f "$d/cut/case.resolved.toml" # the resumed run writes it again: the sign that it has started
+    trial checkpoint_fails_interrupt 2 "is kept, --resume continues from it" present:$d/cut/checkpoint.h5 -- \
+        bash -c "ulimit -f $blocks; exec bash '$scratch/sigint.sh' '$d/cut/case.resolved.toml' 0.3 '$granval' \
+                 ${long[*]@Q} --out '$d/cut' --resume"
+    [[ $(cksum <"$d/cut/checkpoint.h5" 2>/dev/null) == "$kept" ]] ||
+        { failed+=("checkpoint_fails_interrupt: the kept checkpoint changed"); echo "FAIL checkpoint_fails_interrupt: checkpoint changed"; }
+    # --resume from the kept checkpoint completes the run to the uninterrupted run's state, to the last bit
+    # (every column of diagnostics.csv but the last, wall_time).
+    trial_timeout=$long_timeout trial interrupt_resume 0 "" readable:$d/cut/profiles.h5 \
+        absent:$d/cut/checkpoint.h5 -- "$granval" "${long[@]}" --out "$d/cut" --resume
+    physics() { awk -F, -v OFS=, '{NF--; print}' "$1"; }
+    cmp -s <(physics "$d/whole/diagnostics.csv") <(physics "$d/cut/diagnostics.csv") ||
+        { failed+=("interrupt_resume: the diagnostics differ from the uninterrupted run's"); echo "FAIL interrupt_resume: diagnostics"; }
+    # Ctrl-C with no room for the first checkpoint: an error that says the run cannot be resumed, and no
+    # checkpoint (nor a partial one under another name) left behind.
+    trial interrupt_no_room 2 "no checkpoint exists, the run cannot be resumed" absent:$d/g/checkpoint.h5 -- \
+        bash -c "ulimit -f 32; exec bash '$scratch/sigint.sh' '$d/g/case.resolved.toml' 0.3 '$granval' \
+                 ${long[*]@Q} --out '$d/g'"
+    ! ls "$d/g" 2>/dev/null | grep -q checkpoint ||
+        { failed+=("interrupt_no_room: a partial checkpoint is left"); echo "FAIL interrupt_no_room: $(ls "$d/g")"; }
+    # A clip cut off at two thirds of its bytes: the frames before the cut, and a word that it was truncated.
     "$granval" render --analytic water --cloud --duration 0.5 --out "$v/water" >/dev/null 2>&1
     cp "$v/water/clip.avi" "$v/cut.avi" && truncate -s $(($(stat -c %s "$v/cut.avi") * 2 / 3)) "$v/cut.avi"
     trial video_truncated 0 "truncated" readable:$v/cut.h5 -- \
